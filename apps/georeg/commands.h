@@ -1,0 +1,18 @@
+#pragma once
+// Each subcommand lives in its own cmd_<name>.cpp and registers itself here.
+// The CLI stays thin: parse arguments, call the module or pipeline, report.
+#include <CLI/CLI.hpp>
+
+namespace georeg::cli {
+
+// Global options every subcommand can read.
+struct GlobalOptions {
+  std::string log_level = "info";
+  bool quiet = false;
+};
+GlobalOptions& global_options();
+
+// Registration functions, one per cmd_<name>.cpp (keep alphabetical).
+void add_info_command(CLI::App& app);
+
+}  // namespace georeg::cli

@@ -1,0 +1,49 @@
+# Helpers shared by every module, test and benchmark folder.
+
+# Warnings are errors on the project's own code only.
+set(GEOREG_WARNINGS -Wall -Wextra -Werror -Wno-deprecated-declarations)
+
+# georeg_module(NAME SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
+# Creates the static library georeg_<NAME> (alias georeg::<NAME>).
+function(georeg_module NAME)
+  cmake_parse_arguments(M "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(georeg_${NAME} STATIC ${M_SOURCES})
+  add_library(georeg::${NAME} ALIAS georeg_${NAME})
+  target_include_directories(georeg_${NAME} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_compile_options(georeg_${NAME} PRIVATE ${GEOREG_WARNINGS})
+  target_link_libraries(georeg_${NAME} PUBLIC Eigen3::Eigen ${M_PUBLIC_DEPS} PRIVATE ${M_PRIVATE_DEPS})
+  set_target_properties(georeg_${NAME} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+# georeg_test(NAME SOURCES ... DEPS ...): one GoogleTest executable test_<NAME>.
+function(georeg_test NAME)
+  cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(test_${NAME} ${T_SOURCES})
+  target_compile_options(test_${NAME} PRIVATE ${GEOREG_WARNINGS})
+  target_include_directories(test_${NAME} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(test_${NAME} PRIVATE
+      GEOREG_SHARED_DATA_DIR="${GEOREG_SHARED_DATA_DIR}"
+      GEOREG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      GEOREG_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  target_link_libraries(test_${NAME} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(test_${NAME} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS "unit;${NAME}")
+endfunction()
+
+# georeg_bench(NAME SOURCES ... DEPS ...): one Google Benchmark executable bench_<NAME>.
+function(georeg_bench NAME)
+  cmake_parse_arguments(B "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(bench_${NAME} ${B_SOURCES})
+  target_compile_options(bench_${NAME} PRIVATE ${GEOREG_WARNINGS})
+  target_compile_definitions(bench_${NAME} PRIVATE GEOREG_SHARED_DATA_DIR="${GEOREG_SHARED_DATA_DIR}")
+  target_link_libraries(bench_${NAME} PRIVATE ${B_DEPS} benchmark::benchmark)
+endfunction()
+
+# georeg_fuzz(NAME SOURCES ... DEPS ...): one libFuzzer executable fuzz_<NAME> (clang only).
+function(georeg_fuzz NAME)
+  cmake_parse_arguments(F "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(fuzz_${NAME} ${F_SOURCES})
+  target_compile_options(fuzz_${NAME} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz_${NAME} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_${NAME} PRIVATE ${F_DEPS})
+endfunction()

@@ -1,0 +1,3 @@
+georeg_module(sensors
+  SOURCES point_cloud.cpp
+  PUBLIC_DEPS georeg::common)

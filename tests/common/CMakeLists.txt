@@ -1,0 +1,1 @@
+georeg_test(common SOURCES error_test.cpp DEPS georeg::common)
