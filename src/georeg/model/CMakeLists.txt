@@ -1,0 +1,12 @@
+# Model readers and builders ([P] III-A). Sources are every .cpp in this folder.
+file(GLOB GEOREG_MODEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+georeg_module(model
+  SOURCES ${GEOREG_MODEL_SOURCES}
+  PUBLIC_DEPS georeg::common georeg::sensors
+  PRIVATE_DEPS citygml::citygml nlohmann_json::nlohmann_json GDAL::GDAL CGAL::CGAL TBB::tbb)
+if(TARGET georeg_surfel)
+  target_link_libraries(georeg_model PUBLIC georeg::surfel)
+endif()
+if(TARGET georeg_geo)
+  target_link_libraries(georeg_model PUBLIC georeg::geo)
+endif()
