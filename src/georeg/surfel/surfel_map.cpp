@@ -1,0 +1,510 @@
+#include "georeg/surfel/surfel_map.h"
+
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <istream>
+#include <ostream>
+
+#include "georeg/common/error.h"
+
+namespace georeg::surfel {
+namespace {
+
+constexpr std::int64_t kHalfRange = std::int64_t{1} << 20;  // cells per axis on each side
+constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+constexpr std::uint64_t kMask21 = (std::uint64_t{1} << 21) - 1;
+
+std::uint64_t pack(const CellIndex& c) {
+  return (static_cast<std::uint64_t>(c.x + kHalfRange) & kMask21) |
+         ((static_cast<std::uint64_t>(c.y + kHalfRange) & kMask21) << 21) |
+         ((static_cast<std::uint64_t>(c.z + kHalfRange) & kMask21) << 42);
+}
+CellIndex unpack(std::uint64_t k) {
+  return {static_cast<std::int32_t>(static_cast<std::int64_t>(k & kMask21) - kHalfRange),
+          static_cast<std::int32_t>(static_cast<std::int64_t>((k >> 21) & kMask21) - kHalfRange),
+          static_cast<std::int32_t>(static_cast<std::int64_t>((k >> 42) & kMask21) - kHalfRange)};
+}
+bool in_range(const CellIndex& c) {
+  auto ok = [](std::int32_t v) { return v >= -kHalfRange && v < kHalfRange; };
+  return ok(c.x) && ok(c.y) && ok(c.z);
+}
+std::uint64_t mix(std::uint64_t x) {  // splitmix64 finaliser
+  x ^= x >> 30;
+  x *= 0xbf58476d1ce4e5b9ULL;
+  x ^= x >> 27;
+  x *= 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+}  // namespace
+
+/// Per-cell accumulator, relative to the cell centre c: Σd, Σddᵀ (upper
+/// triangle xx xy xz yy yz zz), d = p − c.
+struct Accum {
+  double s[3] = {0, 0, 0};
+  double ss[6] = {0, 0, 0, 0, 0, 0};
+  std::uint32_t n = 0;
+  std::uint32_t dirty = 0;
+};
+
+struct SurfelMap::Level {
+  double cell = 1.0, inv_cell = 1.0;
+  // Open-addressing hash (linear probing): packed cell key → cell index.
+  std::vector<std::uint64_t> keys;
+  std::vector<std::uint32_t> vals;
+  std::uint64_t mask = 0;
+  // Cells (index = creation order).
+  std::vector<Accum> acc;
+  std::vector<std::uint64_t> cell_key;
+  std::vector<std::int32_t> surfel_of_cell;
+  std::vector<std::uint32_t> dirty_cells;
+  // Surfels (index = order of becoming valid).
+  std::vector<Surfel> surfels;
+  std::vector<std::uint32_t> cell_of_surfel;
+
+  explicit Level(double c = 1.0) : cell(c), inv_cell(1.0 / c) { rehash(64); }
+
+  void rehash(std::size_t capacity) {
+    keys.assign(capacity, kEmpty);
+    vals.assign(capacity, 0);
+    mask = capacity - 1;
+    for (std::uint32_t i = 0; i < cell_key.size(); ++i) {
+      std::uint64_t h = mix(cell_key[i]) & mask;
+      while (keys[h] != kEmpty) h = (h + 1) & mask;
+      keys[h] = cell_key[i];
+      vals[h] = i;
+    }
+  }
+
+  std::int64_t lookup(std::uint64_t key) const {
+    std::uint64_t h = mix(key) & mask;
+    while (true) {
+      const std::uint64_t k = keys[h];
+      if (k == key) return vals[h];
+      if (k == kEmpty) return -1;
+      h = (h + 1) & mask;
+    }
+  }
+
+  std::uint32_t insert_cell(std::uint64_t key) {
+    if (2 * (cell_key.size() + 1) > keys.size()) rehash(2 * keys.size());
+    std::uint64_t h = mix(key) & mask;
+    while (keys[h] != kEmpty) {
+      if (keys[h] == key) return vals[h];
+      h = (h + 1) & mask;
+    }
+    const auto idx = static_cast<std::uint32_t>(cell_key.size());
+    keys[h] = key;
+    vals[h] = idx;
+    cell_key.push_back(key);
+    acc.emplace_back();
+    surfel_of_cell.push_back(-1);
+    return idx;
+  }
+
+  CellIndex cell_of(const Eigen::Vector3d& p) const {
+    return {static_cast<std::int32_t>(std::floor(p.x() * inv_cell)),
+            static_cast<std::int32_t>(std::floor(p.y() * inv_cell)),
+            static_cast<std::int32_t>(std::floor(p.z() * inv_cell))};
+  }
+
+  // p must be finite and inside the grid range (checked by the caller).
+  void add(const Eigen::Vector3d& p) {
+    const CellIndex c = cell_of(p);
+    const std::uint32_t i = insert_cell(pack(c));
+    Accum& a = acc[i];
+    if (a.n == std::numeric_limits<std::uint32_t>::max()) return;  // saturated cell
+    const double dx = p.x() - (c.x + 0.5) * cell;
+    const double dy = p.y() - (c.y + 0.5) * cell;
+    const double dz = p.z() - (c.z + 0.5) * cell;
+    a.s[0] += dx;
+    a.s[1] += dy;
+    a.s[2] += dz;
+    a.ss[0] += dx * dx;
+    a.ss[1] += dx * dy;
+    a.ss[2] += dx * dz;
+    a.ss[3] += dy * dy;
+    a.ss[4] += dy * dz;
+    a.ss[5] += dz * dz;
+    ++a.n;
+    if (!a.dirty) {
+      a.dirty = 1;
+      dirty_cells.push_back(i);
+    }
+  }
+
+  Surfel make_surfel(std::uint32_t ci, const SurfelMapConfig& cfg) const {
+    const Accum& a = acc[ci];
+    const CellIndex c = unpack(cell_key[ci]);
+    const double n = a.n;
+    const Eigen::Vector3d s(a.s[0], a.s[1], a.s[2]);
+    Eigen::Matrix3d ss;
+    ss << a.ss[0], a.ss[1], a.ss[2], a.ss[1], a.ss[3], a.ss[4], a.ss[2], a.ss[4], a.ss[5];
+    Surfel out;
+    out.count = a.n;
+    out.mean = Eigen::Vector3d((c.x + 0.5) * cell, (c.y + 0.5) * cell, (c.z + 0.5) * cell) + s / n;
+    // Sample covariance about the mean: (Σddᵀ − Σd Σdᵀ / n) / (n − 1).
+    out.cov = (ss - s * s.transpose() / n) / (n - 1.0);
+    compute_shape(out, cell, cfg);
+    return out;
+  }
+
+  void finalize(const SurfelMapConfig& cfg) {
+    const auto min_n = static_cast<std::uint32_t>(cfg.min_points);
+    // Serial: hand out surfel indices in dirty order (deterministic).
+    std::vector<std::uint32_t> todo;
+    todo.reserve(dirty_cells.size());
+    for (std::uint32_t ci : dirty_cells) {
+      acc[ci].dirty = 0;
+      if (acc[ci].n < min_n) continue;
+      if (surfel_of_cell[ci] < 0) {
+        surfel_of_cell[ci] = static_cast<std::int32_t>(surfels.size());
+        surfels.emplace_back();
+        cell_of_surfel.push_back(ci);
+      }
+      todo.push_back(ci);
+    }
+    dirty_cells.clear();
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, todo.size(), 256),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t k = r.begin(); k != r.end(); ++k) {
+                          const std::uint32_t ci = todo[k];
+                          surfels[static_cast<std::size_t>(surfel_of_cell[ci])] = make_surfel(ci, cfg);
+                        }
+                      });
+  }
+
+  std::size_t memory_bytes() const {
+    return keys.capacity() * sizeof(std::uint64_t) + vals.capacity() * sizeof(std::uint32_t) +
+           acc.capacity() * sizeof(Accum) + cell_key.capacity() * sizeof(std::uint64_t) +
+           surfel_of_cell.capacity() * sizeof(std::int32_t) +
+           dirty_cells.capacity() * sizeof(std::uint32_t) + surfels.capacity() * sizeof(Surfel) +
+           cell_of_surfel.capacity() * sizeof(std::uint32_t);
+  }
+};
+
+void validate(const SurfelMapConfig& c) {
+  const std::string src = "SurfelMapConfig";
+  if (c.cell_sizes_m.empty())
+    throw InputError(src, InputError::field("cell_sizes_m"), "expected at least one cell size");
+  for (std::size_t i = 0; i < c.cell_sizes_m.size(); ++i) {
+    const double v = c.cell_sizes_m[i];
+    if (!std::isfinite(v) || v <= 0.0)
+      throw InputError(src, InputError::field("cell_sizes_m"),
+                       "expected finite positive cell sizes, entry " + std::to_string(i) + " is " +
+                           std::to_string(v));
+  }
+  if (c.min_points < 3)
+    throw InputError(src, InputError::field("min_points"),
+                     "expected >= 3 (a covariance needs 3 points), got " + std::to_string(c.min_points));
+  if (!std::isfinite(c.min_sigma_rel) || c.min_sigma_rel <= 0.0)
+    throw InputError(src, InputError::field("min_sigma_rel"), "expected a finite value > 0");
+  if (!std::isfinite(c.min_eigen_ratio) || c.min_eigen_ratio < 0.0 || c.min_eigen_ratio >= 1.0)
+    throw InputError(src, InputError::field("min_eigen_ratio"), "expected a value in [0, 1)");
+}
+
+void compute_shape(Surfel& s, double cell_m, const SurfelMapConfig& cfg) {
+  s.cov = 0.5 * (s.cov + s.cov.transpose()).eval();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(s.cov);
+  Eigen::Vector3d lambda = es.eigenvalues().cwiseMax(0.0);  // ascending
+  const Eigen::Matrix3d V = es.eigenvectors();
+  s.eigenvalues = lambda;
+  s.normal = V.col(0).normalized();
+  s.planarity = lambda(2) > 0.0 ? std::clamp((lambda(1) - lambda(0)) / lambda(2), 0.0, 1.0) : 0.0;
+  // Regularised covariance: clamp eigenvalues to a floor (GICP-like), so that
+  // rank-1/2 (line/plane) cells keep a finite weight in the costs.
+  const double sigma_floor = cfg.min_sigma_rel * cell_m;
+  const double floor_l = std::max(sigma_floor * sigma_floor, cfg.min_eigen_ratio * lambda(2));
+  const Eigen::Vector3d lr = lambda.cwiseMax(floor_l);
+  s.cov_reg = V * lr.asDiagonal() * V.transpose();
+  s.cov_reg = 0.5 * (s.cov_reg + s.cov_reg.transpose()).eval();
+}
+
+SurfelMap::SurfelMap(SurfelMapConfig config) : config_(std::move(config)) {
+  validate(config_);
+  levels_.reserve(config_.cell_sizes_m.size());
+  for (double c : config_.cell_sizes_m) levels_.emplace_back(c);
+}
+SurfelMap::SurfelMap(const SurfelMap&) = default;
+SurfelMap& SurfelMap::operator=(const SurfelMap&) = default;
+SurfelMap::SurfelMap(SurfelMap&&) noexcept = default;
+SurfelMap& SurfelMap::operator=(SurfelMap&&) noexcept = default;
+SurfelMap::~SurfelMap() = default;
+
+namespace {
+// Largest |coordinate| that keeps every level's cell index inside ±2^20.
+double coordinate_limit(const SurfelMapConfig& c) {
+  const double min_cell = *std::min_element(c.cell_sizes_m.begin(), c.cell_sizes_m.end());
+  return (static_cast<double>(kHalfRange) - 1.0) * min_cell;
+}
+bool usable(const Eigen::Vector3d& p, double limit) {
+  return p.allFinite() && p.cwiseAbs().maxCoeff() < limit;
+}
+}  // namespace
+
+void SurfelMap::add(const Eigen::Vector3d& p_map) {
+  if (!usable(p_map, coordinate_limit(config_))) {
+    ++num_skipped_;
+    return;
+  }
+  for (Level& l : levels_) l.add(p_map);
+  ++num_points_;
+}
+
+namespace {
+template <class P>
+std::vector<Eigen::Vector3d> transform_valid(const std::vector<P>& pts, const Eigen::Isometry3d& T,
+                                             double limit, std::uint64_t& skipped) {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(pts.size());
+  for (const P& p : pts) {
+    const Eigen::Vector3d q = T * p.template cast<double>();
+    if (usable(q, limit))
+      out.push_back(q);
+    else
+      ++skipped;
+  }
+  return out;
+}
+}  // namespace
+
+void SurfelMap::add(const std::vector<Eigen::Vector3f>& pts, const Eigen::Isometry3d& T_map_cloud) {
+  const auto q = transform_valid(pts, T_map_cloud, coordinate_limit(config_), num_skipped_);
+  tbb::parallel_for(std::size_t{0}, levels_.size(), [&](std::size_t l) {
+    for (const auto& p : q) levels_[l].add(p);
+  });
+  num_points_ += q.size();
+}
+
+void SurfelMap::add(const std::vector<Eigen::Vector3d>& pts, const Eigen::Isometry3d& T_map_cloud) {
+  const auto q = transform_valid(pts, T_map_cloud, coordinate_limit(config_), num_skipped_);
+  tbb::parallel_for(std::size_t{0}, levels_.size(), [&](std::size_t l) {
+    for (const auto& p : q) levels_[l].add(p);
+  });
+  num_points_ += q.size();
+}
+
+void SurfelMap::finalize() {
+  for (Level& l : levels_) l.finalize(config_);
+}
+
+void SurfelMap::clear() {
+  for (Level& l : levels_) l = Level(l.cell);
+  num_points_ = num_skipped_ = 0;
+}
+
+std::size_t SurfelMap::num_levels() const { return levels_.size(); }
+double SurfelMap::cell_size(std::size_t level) const { return levels_.at(level).cell; }
+const std::vector<Surfel>& SurfelMap::surfels(std::size_t level) const {
+  return levels_.at(level).surfels;
+}
+CellIndex SurfelMap::surfel_cell(std::size_t level, std::size_t i) const {
+  const Level& l = levels_.at(level);
+  return unpack(l.cell_key[l.cell_of_surfel.at(i)]);
+}
+std::size_t SurfelMap::num_cells(std::size_t level) const { return levels_.at(level).cell_key.size(); }
+bool SurfelMap::dirty() const {
+  return std::any_of(levels_.begin(), levels_.end(),
+                     [](const Level& l) { return !l.dirty_cells.empty(); });
+}
+CellIndex SurfelMap::cell_of(std::size_t level, const Eigen::Vector3d& p) const {
+  return levels_[level].cell_of(p);
+}
+std::int64_t SurfelMap::find(std::size_t level, const CellIndex& c) const {
+  if (!in_range(c)) return -1;
+  const Level& l = levels_[level];
+  const std::int64_t ci = l.lookup(pack(c));
+  return ci < 0 ? -1 : l.surfel_of_cell[static_cast<std::size_t>(ci)];
+}
+std::size_t SurfelMap::neighbours(std::size_t level, const Eigen::Vector3d& p,
+                                  std::vector<std::uint32_t>& out) const {
+  out.clear();
+  for_each_neighbour(level, p, [&](std::uint32_t i) { out.push_back(i); });
+  return out.size();
+}
+
+std::size_t SurfelMap::memory_bytes() const {
+  std::size_t b = sizeof(*this) + levels_.capacity() * sizeof(Level);
+  for (const Level& l : levels_) b += l.memory_bytes();
+  return b;
+}
+
+// ---------------------------------------------------------------- serialisation
+namespace {
+static_assert(std::endian::native == std::endian::little, "serialisation assumes little-endian");
+constexpr char kMagic[8] = {'G', 'R', 'S', 'U', 'R', 'F', 'E', 'L'};
+constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kMaxLevels = 64;
+
+template <class T>
+void put(std::ostream& o, const T& v) {
+  o.write(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+void put_surfel(std::ostream& o, const Surfel& s) {
+  o.write(reinterpret_cast<const char*>(s.mean.data()), 3 * sizeof(double));
+  o.write(reinterpret_cast<const char*>(s.cov.data()), 9 * sizeof(double));
+  o.write(reinterpret_cast<const char*>(s.cov_reg.data()), 9 * sizeof(double));
+  o.write(reinterpret_cast<const char*>(s.normal.data()), 3 * sizeof(double));
+  o.write(reinterpret_cast<const char*>(s.eigenvalues.data()), 3 * sizeof(double));
+  put(o, s.planarity);
+  put(o, s.count);
+}
+
+class Reader {
+ public:
+  Reader(std::istream& in, const std::string& source) : in_(in), source_(source) {}
+  [[noreturn]] void fail(const std::string& what, std::uint64_t at) const {
+    throw InputError(source_, InputError::byte(at), what);
+  }
+  [[noreturn]] void fail(const std::string& what) const { fail(what, pos_); }
+  void raw(void* dst, std::size_t n, const char* what) {
+    in_.read(static_cast<char*>(dst), static_cast<std::streamsize>(n));
+    if (static_cast<std::size_t>(in_.gcount()) != n)
+      fail(std::string("truncated: expected ") + what + " (" + std::to_string(n) + " bytes)");
+    pos_ += n;
+  }
+  template <class T>
+  T get(const char* what) {
+    T v;
+    raw(&v, sizeof(T), what);
+    return v;
+  }
+  double finite(const char* what) {
+    const std::uint64_t at = pos_;
+    const double v = get<double>(what);
+    if (!std::isfinite(v)) fail(std::string("expected a finite ") + what, at);
+    return v;
+  }
+  void finite_n(double* dst, int n, const char* what) {
+    for (int i = 0; i < n; ++i) dst[i] = finite(what);
+  }
+  std::uint64_t pos() const { return pos_; }
+
+ private:
+  std::istream& in_;
+  const std::string& source_;
+  std::uint64_t pos_ = 0;
+};
+}  // namespace
+
+void SurfelMap::serialize(std::ostream& o) const {
+  o.write(kMagic, sizeof(kMagic));
+  put(o, kVersion);
+  put(o, static_cast<std::uint32_t>(levels_.size()));
+  for (double c : config_.cell_sizes_m) put(o, c);
+  put(o, static_cast<std::int32_t>(config_.min_points));
+  put(o, config_.min_sigma_rel);
+  put(o, config_.min_eigen_ratio);
+  put(o, num_points_);
+  put(o, num_skipped_);
+  for (const Level& l : levels_) {
+    put(o, static_cast<std::uint64_t>(l.cell_key.size()));
+    for (std::size_t i = 0; i < l.cell_key.size(); ++i) {
+      const Accum& a = l.acc[i];
+      put(o, l.cell_key[i]);
+      put(o, a.n);
+      put(o, static_cast<std::uint8_t>(a.dirty ? 1 : 0));
+      o.write(reinterpret_cast<const char*>(a.s), sizeof(a.s));
+      o.write(reinterpret_cast<const char*>(a.ss), sizeof(a.ss));
+    }
+    put(o, static_cast<std::uint64_t>(l.surfels.size()));
+    for (std::size_t i = 0; i < l.surfels.size(); ++i) {
+      put(o, l.cell_of_surfel[i]);
+      put_surfel(o, l.surfels[i]);
+    }
+  }
+  if (!o) throw std::runtime_error("SurfelMap::serialize: write failed");
+}
+
+SurfelMap SurfelMap::deserialize(std::istream& in, const std::string& source) {
+  Reader r(in, source);
+  char magic[8];
+  r.raw(magic, sizeof(magic), "magic 'GRSURFEL'");
+  if (std::memcmp(magic, kMagic, sizeof(kMagic)) != 0)
+    r.fail("expected magic 'GRSURFEL' (not a georeg surfel map)", 0);
+  const std::uint64_t at_version = r.pos();
+  const auto version = r.get<std::uint32_t>("format version");
+  if (version != kVersion)
+    r.fail("expected format version " + std::to_string(kVersion) + ", got " + std::to_string(version),
+           at_version);
+  const std::uint64_t at_levels = r.pos();
+  const auto nlev = r.get<std::uint32_t>("level count");
+  if (nlev == 0 || nlev > kMaxLevels)
+    r.fail("expected 1.." + std::to_string(kMaxLevels) + " levels, got " + std::to_string(nlev), at_levels);
+  SurfelMapConfig cfg;
+  cfg.cell_sizes_m.resize(nlev);
+  const std::uint64_t at_cfg = r.pos();
+  for (auto& c : cfg.cell_sizes_m) c = r.get<double>("cell size");
+  cfg.min_points = r.get<std::int32_t>("min_points");
+  cfg.min_sigma_rel = r.get<double>("min_sigma_rel");
+  cfg.min_eigen_ratio = r.get<double>("min_eigen_ratio");
+  try {
+    validate(cfg);
+  } catch (const InputError& e) {
+    r.fail("invalid config: " + e.message() + " (" + e.where() + ")", at_cfg);
+  }
+  SurfelMap m(cfg);
+  m.num_points_ = r.get<std::uint64_t>("point count");
+  m.num_skipped_ = r.get<std::uint64_t>("skipped count");
+  for (Level& l : m.levels_) {
+    const std::uint64_t at_nc = r.pos();
+    const auto nc = r.get<std::uint64_t>("cell count");
+    if (nc >= std::numeric_limits<std::uint32_t>::max()) r.fail("implausible cell count", at_nc);
+    l.cell_key.reserve(std::min<std::uint64_t>(nc, 1u << 20));
+    l.acc.reserve(std::min<std::uint64_t>(nc, 1u << 20));
+    for (std::uint64_t i = 0; i < nc; ++i) {
+      const std::uint64_t at_cell = r.pos();
+      const auto key = r.get<std::uint64_t>("cell key");
+      if (key >> 63) r.fail("expected a cell key < 2^63", at_cell);
+      const std::size_t before = l.cell_key.size();
+      const std::uint32_t ci = l.insert_cell(key);
+      if (l.cell_key.size() == before) r.fail("duplicate cell key", at_cell);
+      Accum& a = l.acc[ci];
+      a.n = r.get<std::uint32_t>("cell point count");
+      const auto dirty = r.get<std::uint8_t>("cell dirty flag");
+      if (dirty > 1) r.fail("expected dirty flag 0 or 1", r.pos() - 1);
+      r.finite_n(a.s, 3, "cell sum");
+      r.finite_n(a.ss, 6, "cell sum of squares");
+      if (dirty) {
+        a.dirty = 1;
+        l.dirty_cells.push_back(ci);
+      }
+    }
+    const std::uint64_t at_ns = r.pos();
+    const auto ns = r.get<std::uint64_t>("surfel count");
+    if (ns > nc) r.fail("more surfels than cells", at_ns);
+    l.surfels.reserve(ns);
+    l.cell_of_surfel.reserve(ns);
+    for (std::uint64_t i = 0; i < ns; ++i) {
+      const std::uint64_t at_s = r.pos();
+      const auto ci = r.get<std::uint32_t>("surfel cell index");
+      if (ci >= nc) r.fail("surfel cell index out of range", at_s);
+      if (l.surfel_of_cell[ci] >= 0) r.fail("two surfels for one cell", at_s);
+      Surfel s;
+      r.finite_n(s.mean.data(), 3, "surfel mean");
+      r.finite_n(s.cov.data(), 9, "surfel covariance");
+      r.finite_n(s.cov_reg.data(), 9, "surfel regularised covariance");
+      r.finite_n(s.normal.data(), 3, "surfel normal");
+      r.finite_n(s.eigenvalues.data(), 3, "surfel eigenvalues");
+      s.planarity = r.finite("surfel planarity");
+      s.count = r.get<std::uint32_t>("surfel point count");
+      if (s.count != l.acc[ci].n || s.count < static_cast<std::uint32_t>(cfg.min_points))
+        r.fail("surfel point count inconsistent with its cell", at_s);
+      l.surfel_of_cell[ci] = static_cast<std::int32_t>(l.surfels.size());
+      l.surfels.push_back(s);
+      l.cell_of_surfel.push_back(ci);
+    }
+    for (std::size_t ci = 0; ci < l.acc.size(); ++ci)
+      if (!l.acc[ci].dirty && l.acc[ci].n >= static_cast<std::uint32_t>(cfg.min_points) &&
+          l.surfel_of_cell[ci] < 0)
+        r.fail("finalized cell " + std::to_string(ci) + " has enough points but no surfel", at_ns);
+  }
+  return m;
+}
+
+}  // namespace georeg::surfel

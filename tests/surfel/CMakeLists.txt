@@ -1,0 +1,3 @@
+georeg_test(surfel
+  SOURCES surfel_map_test.cpp
+  DEPS georeg::surfel)
