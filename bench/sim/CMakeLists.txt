@@ -1,0 +1,4 @@
+file(GLOB GEOREG_SIM_BENCH CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(TARGET georeg_sim AND GEOREG_SIM_BENCH)
+  georeg_bench(sim SOURCES ${GEOREG_SIM_BENCH} DEPS georeg::sim)
+endif()
