@@ -1,3 +1,3 @@
 georeg_module(sensors
-  SOURCES point_cloud.cpp
-  PUBLIC_DEPS georeg::common)
+  SOURCES point_cloud.cpp imu_preintegration.cpp
+  PUBLIC_DEPS georeg::common georeg::geometry)
