@@ -130,6 +130,9 @@ Mat6<T> adjoint(const SE3<T>& X) {
   return X.adjoint();
 }
 
+/// Below this rotation angle [rad] Q(rho, phi) uses its Taylor series.
+inline constexpr double kQSeriesAngle = 0.3;
+
 /// Barfoot's Q(rho, phi), the upper right block of the SE(3) left Jacobian.
 template <class T>
 Mat3<T> left_jacobian_q(const Vec3<T>& rho, const Vec3<T>& phi) {
@@ -138,10 +141,15 @@ Mat3<T> left_jacobian_q(const Vec3<T>& rho, const Vec3<T>& phi) {
   using std::sqrt;
   const T theta2 = phi.squaredNorm();
   T a, b, c;
-  if (theta2 < T(so3::kSmallAngle * so3::kSmallAngle)) {
-    a = T(1) / T(6) - theta2 / T(120) + theta2 * theta2 / T(5040);
-    b = T(1) / T(24) - theta2 / T(720) + theta2 * theta2 / T(40320);
-    c = T(1) / T(120) - theta2 / T(2520) + theta2 * theta2 / T(120960);
+  if (theta2 < T(kQSeriesAngle * kQSeriesAngle)) {
+    // The closed forms cancel like eps / theta^4; series to theta^8/theta^10 (next terms < 1e-16 at 0.3).
+    const T x = theta2;
+    a = T(1) / T(6) - x / T(120) + x * x / T(5040) - x * x * x / T(362880) + x * x * x * x / T(39916800) -
+        x * x * x * x * x / T(6227020800.0);
+    b = T(1) / T(24) - x / T(720) + x * x / T(40320) - x * x * x / T(3628800) +
+        x * x * x * x / T(479001600);
+    c = T(1) / T(120) - x / T(2520) + x * x / T(120960) - x * x * x / T(9979200) +
+        x * x * x * x / T(1245404160);
   } else {
     const T theta = sqrt(theta2);
     const T s = sin(theta), co = cos(theta);

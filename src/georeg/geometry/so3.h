@@ -123,7 +123,8 @@ void jacobian_coefficients(const T& theta2, T& c1, T& c2) {
     c2 = T(1) / T(6) - theta2 / T(120) + theta2 * theta2 / T(5040);
   } else {
     const T theta = sqrt(theta2);
-    c1 = (T(1) - cos(theta)) / theta2;
+    const T s_half = sin(theta / T(2));
+    c1 = T(2) * s_half * s_half / theta2;  // 1 - cos = 2 sin^2(theta/2): no cancellation
     c2 = (theta - sin(theta)) / (theta2 * theta);
   }
 }
