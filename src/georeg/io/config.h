@@ -64,6 +64,15 @@ struct is_vector : std::false_type {};
 template <class T, class A>
 struct is_vector<std::vector<T, A>> : std::true_type {};
 
+template <class T>
+struct element {
+  using type = T;
+};
+template <class T, class A>
+struct element<std::vector<T, A>> {
+  using type = T;
+};
+
 template <class E>
 concept HasEnumEntries = std::is_enum_v<E> && requires(E e) { enum_entries(e); };
 
@@ -89,7 +98,11 @@ std::string parse_string(const YAML::Node& node, const std::string& source,
 std::string format_double(double v);
 /// A YAML double-quoted scalar.
 std::string quote(const std::string& s);
-std::string format_range(double lo, double hi);
+std::string format_range(double lo, double hi, bool integral = false);
+template <class T>
+std::string format_range_for(double lo, double hi) {
+  return format_range(lo, hi, std::is_integral_v<typename element<T>::type>);
+}
 
 // ---- reading one value ----------------------------------------------------
 template <class T>
@@ -107,9 +120,10 @@ void read_scalar(const YAML::Node& node, T& out, const std::string& source, cons
         out = value;
         return;
       }
-      names += (names.empty() ? "" : ", ") + std::string(name);
+      if (!names.empty()) names += ", ";
+      names += name;
     }
-    fail(source, node.Mark(), key, "expected one of " + names + ", got '" + text + "'");
+    fail(source, node.Mark(), key, std::string("expected one of ") + names + ", got '" + text + "'");
   } else if constexpr (std::is_enum_v<T>) {
     static_assert(HasEnumEntries<T>, "declare enum_entries(E) next to the enum (see config.h)");
   } else if constexpr (std::is_integral_v<T> && std::is_signed_v<T>) {
@@ -121,7 +135,7 @@ void read_scalar(const YAML::Node& node, T& out, const std::string& source, cons
   } else if constexpr (std::is_floating_point_v<T>) {
     const double d = parse_double(node, source, key);
     if (std::isfinite(d) && std::abs(d) > static_cast<double>(std::numeric_limits<T>::max()))
-      fail(source, node.Mark(), key, "value " + format_double(d) + " does not fit a float");
+      fail(source, node.Mark(), key, std::string("value ") + format_double(d) + " does not fit a float");
     out = static_cast<T>(d);
   } else if constexpr (std::is_same_v<T, std::string>) {
     out = parse_string(node, source, key);
@@ -155,8 +169,8 @@ void read_value(const YAML::Node& node, T& out, const std::string& source, const
     const double n = q.norm();
     if (!std::isfinite(n) || std::abs(n - 1.0) > 1e-3)
       fail(source, node.Mark(), key,
-           "expected a unit quaternion [qx, qy, qz, qw], got norm " + format_double(n));
-    q.normalize();
+           std::string("expected a unit quaternion [qx, qy, qz, qw], got norm ") + format_double(n));
+    if (std::abs(n - 1.0) > 1e-12) q.normalize();  // keep a dumped unit quaternion bit-exact
     out = q;
   } else {
     read_scalar(node, out, source, key);
@@ -171,7 +185,7 @@ std::string format_scalar(const T& v) {
   } else if constexpr (HasEnumEntries<T>) {
     for (const auto& [value, name] : enum_entries(T{}))
       if (value == v) return name;
-    return quote("<unnamed enum value " + std::to_string(static_cast<long long>(v)) + ">");
+    return quote(std::string("<unnamed enum value ") + std::to_string(static_cast<long long>(v)) + ">");
   } else if constexpr (std::is_integral_v<T>) {
     return std::to_string(v);
   } else if constexpr (std::is_floating_point_v<T>) {
@@ -187,13 +201,16 @@ template <class T>
 std::string format_value(const T& v) {
   if constexpr (is_vector<T>::value) {
     std::string s = "[";
-    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + format_scalar(v[i]);
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (i) s += ", ";
+      s += format_scalar(v[i]);
+    }
     return s + "]";
   } else if constexpr (std::is_same_v<T, Eigen::Vector3d>) {
-    return "[" + format_double(v.x()) + ", " + format_double(v.y()) + ", " + format_double(v.z()) + "]";
+    return std::string("[") + format_double(v.x()) + ", " + format_double(v.y()) + ", " + format_double(v.z()) + "]";
   } else if constexpr (std::is_same_v<T, Eigen::Quaterniond>) {
-    return "[" + format_double(v.x()) + ", " + format_double(v.y()) + ", " + format_double(v.z()) +
-           ", " + format_double(v.w()) + "]";
+    return std::string("[") + format_double(v.x()) + ", " + format_double(v.y()) + ", " + format_double(v.z()) +
+           std::string(", ") + format_double(v.w()) + "]";
   } else {
     return format_scalar(v);
   }
@@ -229,14 +246,14 @@ class YamlLoader {
     Field& range(double lo, double hi) {
       if (present_ && !config_detail::in_range(value_, lo, hi))
         config_detail::fail(loader_.source_, mark_, key_,
-                            "expected a value in " + config_detail::format_range(lo, hi) +
-                                ", got " + config_detail::format_value(value_));
+                            std::string("expected a value in ") + config_detail::format_range_for<T>(lo, hi) +
+                                std::string(", got ") + config_detail::format_value(value_));
       return *this;
     }
     Field& required() {
       if (!present_)
         config_detail::fail(loader_.source_, loader_.node_.Mark(), key_,
-                            "missing required key '" + key_ + "'");
+                            std::string("missing required key '") + key_ + "'");
       return *this;
     }
 
@@ -269,7 +286,7 @@ class YamlLoader {
     const YAML::Node n = child(key);
     if (!n) return;
     if (!n.IsMap() && !n.IsNull())
-      config_detail::fail(source_, n.Mark(), path, "expected a mapping (section '" + path + "')");
+      config_detail::fail(source_, n.Mark(), path, std::string("expected a mapping (section '") + path + "')");
     YamlLoader inner(n, source_, path + ".");
     describe(inner, sub);
     inner.finish();
@@ -293,7 +310,7 @@ class YamlDumper {
    public:
     Field(YamlDumper& d, std::size_t line) : d_(d), line_(line) {}
     Field& range(double lo, double hi) {
-      d_.lines_[line_].comment += " " + config_detail::format_range(lo, hi);
+      d_.lines_[line_].comment += std::string(" ") + config_detail::format_range_for<T>(lo, hi);
       return *this;
     }
     Field& required() {
@@ -311,8 +328,11 @@ class YamlDumper {
     std::string comment = doc;
     if constexpr (config_detail::HasEnumEntries<T>) {
       std::string names;
-      for (const auto& [v, name] : enum_entries(T{})) names += (names.empty() ? "" : " | ") + std::string(name);
-      comment += " {" + names + "}";
+      for (const auto& [v, name] : enum_entries(T{})) {
+        if (!names.empty()) names += " | ";
+        names += name;
+      }
+      comment += std::string(" {") + names + "}";
     }
     lines_.push_back({indent_, std::move(comment), std::string(key) + ": " + config_detail::format_value(value)});
     return Field<T>(*this, lines_.size() - 1);
