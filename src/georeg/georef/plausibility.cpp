@@ -1,0 +1,142 @@
+#include "georeg/georef/plausibility.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <unordered_set>
+
+namespace georeg::georef {
+
+namespace {
+
+// Fraction t of the horizontal ray o → p at the projection of a cell centre.
+struct RayGeometry {
+  Eigen::Vector2d o, dir;  // dir = p_xy - o_xy
+  double len2 = 0.0;       // |dir|^2
+  double t_of(const model::HeightMap& map, int ix, int iy) const {
+    if (len2 <= 0.0) return 1.0;
+    const Eigen::Vector2d c(map.center_x(ix), map.center_y(iy));
+    return (c - o).dot(dir) / len2;
+  }
+};
+
+}  // namespace
+
+PointScore score_point(const model::HeightMap& map, const Eigen::Vector3d& o, const Eigen::Vector3d& p,
+                       const PlausibilityConfig& cfg) {
+  PointScore s;
+  const double length = (p - o).norm();
+  RayGeometry ray{o.head<2>(), (p - o).head<2>(), (p - o).head<2>().squaredNorm()};
+  const int pix = map.cell_x(p.x()), piy = map.cell_y(p.y());
+  if (!map.in_bounds(pix, piy) || std::isnan(map.height(pix, piy)) || length <= 0.0) {
+    s.outside_map = true;
+    return s;
+  }
+  // Discretised d_p: p's cell centre projected on the ray.
+  const double t_p = std::clamp(ray.t_of(map, pix, piy), 0.0, 1.0);
+  s.d_p = std::max(t_p * length, 0.0);
+  // Extend the traversal by theta beyond p (3D distance), so that a model
+  // surface just behind the measured point is found.
+  const double t_end = 1.0 + cfg.theta_m / length;
+  const Eigen::Vector2d end = ray.o + ray.dir * t_end;
+  const int oix = map.cell_x(o.x()), oiy = map.cell_y(o.y());
+  const int eix = ray.len2 > 0.0 ? map.cell_x(end.x()) : pix;
+  const int eiy = ray.len2 > 0.0 ? map.cell_y(end.y()) : piy;
+
+  double t_hit = std::numeric_limits<double>::quiet_NaN();
+  double h_pm = -std::numeric_limits<double>::infinity();  // highest model cell within theta of p
+  bool left_map = false;
+  const bool single_cell = (oix == eix && oiy == eiy);
+  model::HeightMap::for_each_cell_on_line(oix, oiy, eix, eiy, [&](int ix, int iy) {
+    if (!single_cell && ix == oix && iy == oiy) return true;  // the sensor's own cell
+    const float hm = map.height(ix, iy);
+    if (std::isnan(hm)) {
+      left_map = true;
+      return false;
+    }
+    const double t = single_cell ? 1.0 : ray.t_of(map, ix, iy);
+    const double d = t * length;
+    if (std::abs(d - s.d_p) <= cfg.theta_m || (ix == pix && iy == piy)) h_pm = std::max(h_pm, double(hm));
+    const double h_r = o.z() + t * (p.z() - o.z());  // ray height, interpolated (extrapolated beyond p)
+    if (std::isnan(t_hit) && hm > h_r + cfg.intersection_margin_m) t_hit = std::clamp(t, 0.0, t_end);
+    return true;
+  });
+  if (left_map && std::isnan(t_hit)) {
+    s.outside_map = true;
+    return s;
+  }
+  s.d_pm = std::isnan(t_hit) ? s.d_p : t_hit * length;
+  const double h_p = p.z();
+  const double h_own = map.height(pix, piy);
+  // Interior point seen through an opening: inside the model volume, shallow.
+  if (h_own > h_p + cfg.epsilon_m && s.d_p - s.d_pm > cfg.theta_m && s.d_p - s.d_pm <= cfg.window_depth_m) {
+    s.interior = true;
+    return s;
+  }
+  s.c_ray = s.d_p > 0.0 ? std::min(s.d_pm / s.d_p, 1.0) : 1.0;                    // [P] eq. (1)
+  s.c_hit = (h_pm >= h_p - cfg.epsilon_m && std::abs(s.d_pm - s.d_p) < cfg.theta_m)  // [P] eq. (2)
+                ? 1.0
+                : 0.0;
+  s.c_p = cfg.w * s.c_ray + (1.0 - cfg.w) * s.c_hit;  // [P] eq. (3)
+  return s;
+}
+
+std::vector<Eigen::Vector3f> voxel_filter(const std::vector<Eigen::Vector3f>& points, double voxel_m) {
+  struct KeyHash {
+    std::size_t operator()(const Eigen::Vector3i& k) const {
+      return (std::size_t(k.x()) * 73856093u) ^ (std::size_t(k.y()) * 19349663u) ^
+             (std::size_t(k.z()) * 83492791u);
+    }
+  };
+  struct KeyEq {
+    bool operator()(const Eigen::Vector3i& a, const Eigen::Vector3i& b) const { return a == b; }
+  };
+  std::unordered_set<Eigen::Vector3i, KeyHash, KeyEq> seen;
+  std::vector<Eigen::Vector3f> out;
+  const double inv = 1.0 / voxel_m;
+  for (const auto& p : points) {
+    if (!p.allFinite()) continue;
+    const Eigen::Vector3i k((p.cast<double>() * inv).array().floor().cast<int>());
+    if (seen.insert(k).second) out.push_back(p);
+  }
+  return out;
+}
+
+PlausibilityResult plausibility_score(const model::HeightMap& map, const std::vector<ScanRays>& scans,
+                                      const Eigen::Isometry3d& T_map_local,
+                                      const PlausibilityConfig& cfg) {
+  PlausibilityResult r;
+  double sum_scans = 0.0, sum_ray = 0.0, sum_hit = 0.0;
+  for (const auto& scan : scans) {
+    const Eigen::Vector3d o = T_map_local * scan.origin;
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (const auto& pf : scan.points) {
+      const PointScore s = score_point(map, o, T_map_local * pf.cast<double>(), cfg);
+      if (s.outside_map) {
+        ++r.outside;
+        continue;
+      }
+      if (s.interior) {
+        ++r.interior;
+        continue;
+      }
+      sum += s.c_p;
+      sum_ray += s.c_ray;
+      sum_hit += s.c_hit;
+      ++n;
+    }
+    if (n == 0) continue;
+    sum_scans += sum / static_cast<double>(n);  // [P] eq. (4), inner mean over P
+    ++r.scans;
+    r.points += n;
+  }
+  if (r.scans > 0) {
+    r.s_W = sum_scans / static_cast<double>(r.scans);  // [P] eq. (4), outer mean over W
+    r.mean_c_ray = sum_ray / static_cast<double>(r.points);
+    r.mean_c_hit = sum_hit / static_cast<double>(r.points);
+  }
+  return r;
+}
+
+}  // namespace georeg::georef
