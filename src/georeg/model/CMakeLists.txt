@@ -1,9 +1,12 @@
 # Model readers and builders ([P] III-A). Sources are every .cpp in this folder.
+# Xerces-C (libcitygml's parser) is linked directly so the reader can catch
+# its SAXParseException and report the line of malformed XML.
+find_package(XercesC REQUIRED)
 file(GLOB GEOREG_MODEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 georeg_module(model
   SOURCES ${GEOREG_MODEL_SOURCES}
   PUBLIC_DEPS georeg::common georeg::sensors
-  PRIVATE_DEPS citygml::citygml nlohmann_json::nlohmann_json GDAL::GDAL CGAL::CGAL TBB::tbb)
+  PRIVATE_DEPS citygml::citygml XercesC::XercesC nlohmann_json::nlohmann_json GDAL::GDAL CGAL::CGAL TBB::tbb)
 if(TARGET georeg_surfel)
   target_link_libraries(georeg_model PUBLIC georeg::surfel)
 endif()
