@@ -1,0 +1,209 @@
+// True trajectory generation: limits, clearance, hovers, revisits, yaw,
+// rejection of impossible flights.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "flight_fixtures.h"
+#include "georeg/common/error.h"
+#include "georeg/sim/trajectory_generator.h"
+
+namespace georeg::sim {
+namespace {
+
+using testing::grid_city;
+
+FlightConfig city_flight() {
+  FlightConfig c;
+  c.duration_s = 150.0;
+  c.height_agl_m = 8.0;
+  c.height_variation_m = 2.0;
+  c.hover_interval_s = 30.0;
+  c.hover_s = 4.0;
+  c.loop_radius_fraction = 0.6;
+  c.plan_cell_m = 1.0;
+  return c;
+}
+
+TEST(TrajectoryGenerator, AutoRouteRespectsEveryLimitAndKeepsClearOfBuildings) {
+  const auto city = grid_city();
+  const FlightConfig c = city_flight();
+  const GeneratedTrajectory g = generate_trajectory(c, city.environment(), 1, "test");
+  const TrajectoryCheck& k = g.check;
+  EXPECT_NEAR(g.truth.duration(), c.duration_s, c.knot_dt_s + 1e-9);
+  EXPECT_LE(k.max_speed_mps, c.limits.max_speed_mps);
+  EXPECT_LE(k.max_accel_mps2, c.limits.max_accel_mps2);
+  EXPECT_LE(k.max_jerk_mps3, c.limits.max_jerk_mps3);
+  EXPECT_LE(k.max_yaw_rate_dps, c.limits.max_yaw_rate_dps * 1.05);
+  EXPECT_GE(k.min_height_agl_m, c.limits.min_height_agl_m - 0.05);
+  EXPECT_LE(k.max_height_agl_m, c.limits.max_height_agl_m);
+  EXPECT_GE(k.min_clearance_m, c.limits.min_clearance_m);
+  // Flying below the 20 m roofs: the route runs through the streets.
+  EXPECT_LT(k.max_height_agl_m, 20.0 - c.limits.min_clearance_m);
+  EXPECT_GT(k.path_length_m, 0.5 * c.cruise_speed_mps * c.duration_s);
+  // Independent re-check of clearance against the boxes along the whole flight.
+  for (double t = g.truth.t_begin(); t <= g.truth.t_end(); t += 0.1) {
+    const Eigen::Vector3d p = g.truth.state(t).p_map;
+    ASSERT_GE(city.clearance(p, 10.0), c.limits.min_clearance_m) << "t = " << t;
+  }
+}
+
+TEST(TrajectoryGenerator, HoversTurnsAndRevisits) {
+  const auto city = grid_city();
+  FlightConfig c = city_flight();
+  c.duration_s = 260.0;
+  c.loop_radius_fraction = 0.3;  // short loop: several laps in 260 s
+  const GeneratedTrajectory g = generate_trajectory(c, city.environment(), 2, "test");
+  // Hover: a stretch of >= 2 s with speed below 5 cm/s.
+  double still = 0.0, longest_still = 0.0, yaw_travel = 0.0, prev_yaw = 0.0;
+  bool first = true;
+  for (double t = g.truth.t_begin(); t <= g.truth.t_end(); t += 0.05) {
+    const TrueState s = g.truth.state(t);
+    still = s.v_map.norm() < 0.05 ? still + 0.05 : 0.0;
+    longest_still = std::max(longest_still, still);
+    const Eigen::Matrix3d R = s.q_map_body.toRotationMatrix();
+    const double yaw = std::atan2(R(1, 0), R(0, 0));
+    if (!first) yaw_travel += std::abs(std::remainder(yaw - prev_yaw, 2 * M_PI));
+    prev_yaw = yaw;
+    first = false;
+  }
+  EXPECT_GT(longest_still, 2.0);
+  EXPECT_GT(yaw_travel, 2.0 * M_PI);  // at least one full turn of heading changes over the laps
+  EXPECT_GE(g.route.laps, 2u);
+  // A place visited early is visited again more than 60 s later (loop closure).
+  const Eigen::Vector3d p0 = g.truth.state(g.truth.t_begin() + 20.0).p_map;
+  double closest_later = 1e9;
+  for (double t = g.truth.t_begin() + 80.0; t <= g.truth.t_end(); t += 0.1)
+    closest_later = std::min(closest_later, (g.truth.state(t).p_map - p0).head<2>().norm());
+  EXPECT_LT(closest_later, 3.0);
+}
+
+TEST(TrajectoryGenerator, MultirotorTiltsIntoItsAcceleration) {
+  const auto city = grid_city();
+  const GeneratedTrajectory g = generate_trajectory(city_flight(), city.environment(), 3, "test");
+  for (double t = g.truth.t_begin() + 1.0; t < g.truth.t_end(); t += 3.7) {
+    const TrueState s = g.truth.state(t);
+    const Eigen::Vector3d z_body = s.q_map_body * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d thrust = (s.a_map + Eigen::Vector3d(0, 0, 9.80665)).normalized();
+    EXPECT_LT(std::acos(std::clamp(z_body.dot(thrust), -1.0, 1.0)), 0.02) << "t = " << t;
+  }
+}
+
+TEST(TrajectoryGenerator, SameSeedSameTrajectoryOtherSeedOtherRoute) {
+  const auto city = grid_city();
+  FlightConfig c = city_flight();
+  c.duration_s = 40.0;
+  const auto a = generate_trajectory(c, city.environment(), 5, "test");
+  const auto b = generate_trajectory(c, city.environment(), 5, "test");
+  const auto d = generate_trajectory(c, city.environment(), 6, "test");
+  ASSERT_EQ(a.truth.spline().num_knots(), b.truth.spline().num_knots());
+  for (std::size_t k = 0; k < a.truth.spline().num_knots(); ++k)
+    for (int i = 0; i < geometry::kKnotSize; ++i)
+      ASSERT_EQ(a.truth.spline().knot_data(k)[i], b.truth.spline().knot_data(k)[i]);
+  EXPECT_GT((a.truth.state(20.0).p_map - d.truth.state(20.0).p_map).norm(), 1.0);
+}
+
+TEST(TrajectoryGenerator, WaypointsAreFlownWithHoverAndEndAtRest) {
+  const auto city = grid_city();
+  FlightConfig c;
+  c.route = RouteMode::kWaypoints;
+  // Along the street y = 12 (between the border and the first block row), then up the street x = 72.
+  c.waypoints.x_m = {10.0, 72.0, 72.0};
+  c.waypoints.y_m = {12.0, 12.0, 120.0};
+  c.waypoints.height_agl_m = {6.0, 8.0, 10.0};
+  c.waypoints.hover_s = {0.0, 5.0, 0.0};
+  c.duration_s = 1000.0;
+  const auto g = generate_trajectory(c, city.environment(), 1, "wp.yaml");
+  EXPECT_LT(g.truth.duration(), 200.0);  // ends after the last waypoint, not at duration_s
+  const TrueState end = g.truth.state(g.truth.t_end());
+  EXPECT_LT(end.v_map.norm(), 0.05);
+  EXPECT_NEAR(end.p_map.x(), 72.0, 0.3);
+  EXPECT_NEAR(end.p_map.y(), 120.0, 0.3);
+  EXPECT_NEAR(end.p_map.z(), 10.0, 0.3);
+  const TrueState start = g.truth.state(g.truth.t_begin());
+  EXPECT_NEAR((start.p_map - Eigen::Vector3d(10, 12, 6)).norm(), 0.0, 0.3);
+  // It stops at the corner waypoint.
+  double closest = 1e9, slowest = 1e9;
+  for (double t = g.truth.t_begin(); t <= g.truth.t_end(); t += 0.05) {
+    const TrueState s = g.truth.state(t);
+    const double d = (s.p_map.head<2>() - Eigen::Vector2d(72, 12)).norm();
+    if (d < closest) {
+      closest = d;
+      slowest = s.v_map.norm();
+    }
+  }
+  EXPECT_LT(closest, 0.3);
+  EXPECT_LT(slowest, 0.05);
+}
+
+TEST(TrajectoryGenerator, StraightLegThroughABuildingIsRejectedWithTimeAndWaypoint) {
+  const auto city = grid_city();
+  FlightConfig c;
+  c.route = RouteMode::kWaypoints;
+  // From street to street straight across the first block (24..64 x 24..64, 20 m tall) at 8 m.
+  c.waypoints.x_m = {44.0, 44.0};
+  c.waypoints.y_m = {12.0, 76.0};
+  c.height_agl_m = 8.0;
+  try {
+    generate_trajectory(c, city.environment(), 1, "bad.yaml");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    const std::string w = e.what();
+    EXPECT_EQ(e.source(), "bad.yaml");
+    EXPECT_NE(w.find("t = "), std::string::npos) << w;
+    EXPECT_NE(w.find("after waypoint 0"), std::string::npos) << w;
+    EXPECT_NE(w.find("obstacle"), std::string::npos) << w;
+  }
+}
+
+TEST(TrajectoryGenerator, WaypointInsideABuildingNamesItsIndex) {
+  const auto city = grid_city();
+  FlightConfig c;
+  c.route = RouteMode::kWaypoints;
+  c.waypoints.x_m = {10.0, 44.0, 90.0};
+  c.waypoints.y_m = {12.0, 44.0, 12.0};
+  try {
+    generate_trajectory(c, city.environment(), 1, "bad.yaml");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), InputError::field("flight.waypoints[1]")) << e.what();
+    EXPECT_NE(std::string(e.what()).find("inside an obstacle"), std::string::npos) << e.what();
+  }
+}
+
+TEST(TrajectoryGenerator, WaypointHeightOutsideTheLimitsNamesTheField) {
+  const auto city = grid_city();
+  FlightConfig c;
+  c.route = RouteMode::kWaypoints;
+  c.waypoints.x_m = {10.0, 90.0};
+  c.waypoints.y_m = {12.0, 12.0};
+  c.waypoints.height_agl_m = {6.0, 60.0};
+  try {
+    generate_trajectory(c, city.environment(), 1, "bad.yaml");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), InputError::field("flight.waypoints.height_agl_m[1]")) << e.what();
+  }
+}
+
+TEST(TrajectoryGenerator, NoFreeSpaceIsAnError) {
+  testing::BoxCity city;
+  city.bounds = Eigen::AlignedBox2d(Eigen::Vector2d(0, 0), Eigen::Vector2d(60, 60));
+  city.boxes.emplace_back(Eigen::Vector3d(-10, -10, 0), Eigen::Vector3d(70, 70, 30));  // one roof over everything
+  FlightConfig c = city_flight();
+  EXPECT_THROW(generate_trajectory(c, city.environment(), 1, "x"), InputError);
+}
+
+TEST(TrajectoryGenerator, SampledTruthIsAtTheRequestedRate) {
+  const auto city = grid_city();
+  FlightConfig c = city_flight();
+  c.duration_s = 10.0;
+  const auto g = generate_trajectory(c, city.environment(), 1, "test");
+  const sensors::Trajectory tum = g.truth.sample(200.0);
+  ASSERT_EQ(tum.size(), 2001u);
+  EXPECT_DOUBLE_EQ(tum[1].t - tum[0].t, 1.0 / 200.0);
+  EXPECT_NEAR((tum[1000].p - g.truth.state(tum[1000].t).p_map).norm(), 0.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace georeg::sim
