@@ -242,6 +242,27 @@ TEST(RobustAlignment, YawXYWithOutliersLikeGnss) {
   EXPECT_LT(std::abs(yaw_of(a.T_dst_src.q) - 0.4), 4.0 * sigma / (std::sqrt(n_in) * 40.0));
 }
 
+TEST(RobustAlignment, YawXYWithoutZIgnoresAHeightOffset) {
+  // GNSS ellipsoidal heights vs model normal heights: ~47 m apart, z not estimated.
+  const int n = 60;
+  const Points src = random_cloud(n);
+  SE3d T = random_yaw_pose(-2.0);
+  T.t.z() = 47.0;
+  Points dst = transform(src, T, 1.0, 0.1);
+  const std::vector<bool> outlier = add_outliers(dst, 0.2);
+  std::size_t n_in = 0;
+  for (bool o : outlier) n_in += o ? 0 : 1;
+  AlignmentConfig cfg;
+  cfg.estimate_z = false;
+  const Alignment a = align_robust(AlignmentModel::kYawXY, src, dst, {}, cfg);
+  EXPECT_EQ(a.T_dst_src.t.z(), 0.0);
+  EXPECT_LT(std::abs(yaw_of(a.T_dst_src.q) + 2.0), 4.0 * 0.1 / (std::sqrt(n_in) * 40.0));
+  EXPECT_LT((a.T_dst_src.t.head<2>() - T.t.head<2>()).norm(), 0.1);
+  // Outliers purely vertical would not be detected horizontally; these are 3D, so most are.
+  EXPECT_GE(a.num_inliers, n_in);
+  EXPECT_LT(a.rms_m, 0.3);
+}
+
 TEST(RobustAlignment, MildOutliersWithoutConsensusAndHuber) {
   const int n = 100;
   const double sigma = 0.05;

@@ -99,16 +99,18 @@ void check_spread_3d(const Eigen::Matrix3d& C, const char* which, const Alignmen
   }
 }
 
-double residual(const Alignment& a, const Eigen::Vector3d& s, const Eigen::Vector3d& d) {
-  return (d - (a.scale * (a.T_dst_src.q * s) + a.T_dst_src.t)).norm();
+/// |dst - (s R src + t)|; horizontal only for the yaw+xy model without a z offset.
+double residual(const Alignment& a, const Eigen::Vector3d& s, const Eigen::Vector3d& d, bool horizontal) {
+  const Eigen::Vector3d e = d - (a.scale * (a.T_dst_src.q * s) + a.T_dst_src.t);
+  return horizontal ? e.head<2>().norm() : e.norm();
 }
 
-void finish_plain(Alignment& a, Points src, Points dst, const std::vector<double>& w) {
+void finish_plain(Alignment& a, Points src, Points dst, const std::vector<double>& w, bool horizontal) {
   double sum = 0.0;
   std::size_t n = 0;
   for (std::size_t k = 0; k < src.size(); ++k) {
     if (w[k] <= 0.0) continue;
-    const double r = residual(a, src[k], dst[k]);
+    const double r = residual(a, src[k], dst[k], horizontal);
     sum += r * r;
     ++n;
   }
@@ -180,7 +182,7 @@ Alignment align_umeyama(Points src, Points dst, std::span<const double> weights,
                         const AlignmentConfig& config, const std::string& source) {
   const std::vector<double> w = checked_weights(src, dst, weights, 3, source);
   Alignment a = umeyama_core(src, dst, w, config, source);
-  finish_plain(a, src, dst, w);
+  finish_plain(a, src, dst, w, false);
   return a;
 }
 
@@ -188,7 +190,7 @@ Alignment align_yaw_xy(Points src, Points dst, std::span<const double> weights,
                        const AlignmentConfig& config, const std::string& source) {
   const std::vector<double> w = checked_weights(src, dst, weights, 2, source);
   Alignment a = yaw_xy_core(src, dst, w, config, source);
-  finish_plain(a, src, dst, w);
+  finish_plain(a, src, dst, w, !config.estimate_z);
   return a;
 }
 
@@ -204,6 +206,7 @@ Alignment align_robust(AlignmentModel model, Points src, Points dst, std::span<c
     throw InputError(source, InputError::field("robust.inlier_threshold_m"), "expected > 0");
   }
   const std::size_t min_pairs = model == AlignmentModel::kSE3 ? 3 : 2;
+  const bool horizontal = model == AlignmentModel::kYawXY && !config.estimate_z;
   const std::vector<double> w0 = checked_weights(src, dst, weights, min_pairs, source);
   auto fit = [&](const std::vector<double>& w) {
     return model == AlignmentModel::kSE3 ? umeyama_core(src, dst, w, config, source)
@@ -242,7 +245,7 @@ Alignment align_robust(AlignmentModel model, Points src, Points dst, std::span<c
       std::size_t count = 0;
       double cost = 0.0;
       for (std::size_t k : usable) {
-        const double r = residual(h, src[k], dst[k]);
+        const double r = residual(h, src[k], dst[k], horizontal);
         if (r * r < thr2) ++count;
         cost += std::min(r * r, thr2);
       }
@@ -251,7 +254,7 @@ Alignment align_robust(AlignmentModel model, Points src, Points dst, std::span<c
         best_cost = cost;
         best_inliers.assign(src.size(), 0.0);
         for (std::size_t k : usable)
-          if (residual(h, src[k], dst[k]) < rc.inlier_threshold_m) best_inliers[k] = w0[k];
+          if (residual(h, src[k], dst[k], horizontal) < rc.inlier_threshold_m) best_inliers[k] = w0[k];
       }
     }
     if (best_count >= min_pairs) {
@@ -270,7 +273,7 @@ Alignment align_robust(AlignmentModel model, Points src, Points dst, std::span<c
   int it = 0;
   for (; it < rc.max_iterations; ++it) {
     for (std::size_t k = 0; k < src.size(); ++k) {
-      w[k] = w0[k] * kernel_weight(rc.kernel, residual(current, src[k], dst[k]) / rc.scale_m);
+      w[k] = w0[k] * kernel_weight(rc.kernel, residual(current, src[k], dst[k], horizontal) / rc.scale_m);
     }
     Alignment next;
     try {
@@ -291,7 +294,7 @@ Alignment align_robust(AlignmentModel model, Points src, Points dst, std::span<c
   double sum = 0.0;
   std::size_t n = 0;
   for (std::size_t k : usable) {
-    const double r = residual(current, src[k], dst[k]);
+    const double r = residual(current, src[k], dst[k], horizontal);
     if (r < rc.inlier_threshold_m) {
       sum += r * r;
       ++n;

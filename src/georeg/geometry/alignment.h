@@ -19,6 +19,9 @@
 //     closed-form weighted refit, until the transform changes by less than
 //     tolerance or max_iterations.
 // Pairs whose final residual is below inlier_threshold_m count as inliers.
+// Residuals are 3D, except for the yaw+xy model with estimate_z = false: then
+// they are horizontal, so an unknown height offset (e.g. ellipsoidal vs
+// normal heights) does not turn every pair into an outlier.
 #include <Eigen/Core>
 
 #include <cstddef>
@@ -74,7 +77,7 @@ void describe(V& v, AlignmentConfig& c) {
 struct Alignment {
   SE3d T_dst_src;
   double scale = 1.0;
-  double rms_m = 0.0;                ///< RMS residual over inliers (all pairs for plain fits)
+  double rms_m = 0.0;                ///< RMS residual over inliers (all pairs with weight > 0 for plain fits)
   std::size_t num_inliers = 0;       ///< plain fits: number of pairs
   std::vector<double> weights;       ///< final per-pair weights (robust fit), else the input weights
   int iterations = 0;                ///< IRLS iterations (0 for plain fits)
