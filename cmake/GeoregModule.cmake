@@ -1,7 +1,11 @@
 # Helpers shared by every module, test and benchmark folder.
 
 # Warnings are errors on the project's own code only.
-set(GEOREG_WARNINGS -Wall -Wextra -Werror -Wno-deprecated-declarations)
+option(GEOREG_WERROR "Treat warnings in georeg's own code as errors" ON)
+set(GEOREG_WARNINGS -Wall -Wextra -Wno-deprecated-declarations)
+if(GEOREG_WERROR)
+  list(APPEND GEOREG_WARNINGS -Werror)
+endif()
 
 # georeg_module(NAME SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
 # Creates the static library georeg_<NAME> (alias georeg::<NAME>).
