@@ -1,3 +1,6 @@
 georeg_test(surfel
-  SOURCES surfel_map_test.cpp
+  SOURCES
+    surfel_map_test.cpp
+    factor_test.cpp
+    registration_test.cpp
   DEPS georeg::surfel)

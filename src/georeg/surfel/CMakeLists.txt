@@ -1,3 +1,11 @@
 georeg_module(surfel
-  SOURCES surfel_map.cpp
+  SOURCES
+    surfel_map.cpp
+    factor.cpp
+    robust_kernel.cpp
+    association.cpp
+    reduction.cpp
+    optimizer.cpp
+    result.cpp
+    registration.cpp
   PUBLIC_DEPS georeg::common TBB::tbb)

@@ -66,6 +66,39 @@ struct SurfelMap::Level {
   // Surfels (index = order of becoming valid).
   std::vector<Surfel> surfels;
   std::vector<std::uint32_t> cell_of_surfel;
+  // Compact open-addressing hash of the valid surfels only (one cache line
+  // per probe in the association's neighbour lookups): key → surfel index.
+  struct Slot {
+    std::uint64_t key = kEmpty;
+    std::uint32_t surfel = 0;
+  };
+  std::vector<Slot> shash = std::vector<Slot>(16);
+
+  void shash_insert(std::uint64_t key, std::uint32_t si) {
+    if (2 * (surfels.size() + 1) > shash.size()) {
+      std::vector<Slot> old(2 * shash.size());
+      old.swap(shash);
+      for (const Slot& s : old)
+        if (s.key != kEmpty) shash_place(s);
+    }
+    shash_place({key, si});
+  }
+  void shash_place(const Slot& s) {
+    const std::uint64_t m = shash.size() - 1;
+    std::uint64_t h = mix(s.key) & m;
+    while (shash[h].key != kEmpty) h = (h + 1) & m;
+    shash[h] = s;
+  }
+  std::int64_t shash_find(std::uint64_t key) const {
+    const std::uint64_t m = shash.size() - 1;
+    std::uint64_t h = mix(key) & m;
+    while (true) {
+      const Slot& s = shash[h];
+      if (s.key == key) return s.surfel;
+      if (s.key == kEmpty) return -1;
+      h = (h + 1) & m;
+    }
+  }
 
   explicit Level(double c = 1.0) : cell(c), inv_cell(1.0 / c) { rehash(64); }
 
@@ -163,7 +196,9 @@ struct SurfelMap::Level {
       acc[ci].dirty = 0;
       if (acc[ci].n < min_n) continue;
       if (surfel_of_cell[ci] < 0) {
-        surfel_of_cell[ci] = static_cast<std::int32_t>(surfels.size());
+        const auto si = static_cast<std::uint32_t>(surfels.size());
+        shash_insert(cell_key[ci], si);
+        surfel_of_cell[ci] = static_cast<std::int32_t>(si);
         surfels.emplace_back();
         cell_of_surfel.push_back(ci);
       }
@@ -184,7 +219,7 @@ struct SurfelMap::Level {
            acc.capacity() * sizeof(Accum) + cell_key.capacity() * sizeof(std::uint64_t) +
            surfel_of_cell.capacity() * sizeof(std::int32_t) +
            dirty_cells.capacity() * sizeof(std::uint32_t) + surfels.capacity() * sizeof(Surfel) +
-           cell_of_surfel.capacity() * sizeof(std::uint32_t);
+           cell_of_surfel.capacity() * sizeof(std::uint32_t) + shash.capacity() * sizeof(Slot);
   }
 };
 
@@ -317,14 +352,38 @@ CellIndex SurfelMap::cell_of(std::size_t level, const Eigen::Vector3d& p) const 
 }
 std::int64_t SurfelMap::find(std::size_t level, const CellIndex& c) const {
   if (!in_range(c)) return -1;
+  return levels_[level].shash_find(pack(c));
+}
+std::size_t SurfelMap::neighbours(std::size_t level, const Eigen::Vector3d& p, Neighbourhood nb,
+                                  std::uint32_t* out) const {
   const Level& l = levels_[level];
-  const std::int64_t ci = l.lookup(pack(c));
-  return ci < 0 ? -1 : l.surfel_of_cell[static_cast<std::size_t>(ci)];
+  const CellIndex c = l.cell_of(p);
+  std::size_t n = 0;
+  auto probe = [&](std::int32_t x, std::int32_t y, std::int32_t z) {
+    const CellIndex q{x, y, z};
+    if (!in_range(q)) return;
+    const std::int64_t i = l.shash_find(pack(q));
+    if (i >= 0) out[n++] = static_cast<std::uint32_t>(i);
+  };
+  if (nb == Neighbourhood::kCells27) {
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) probe(c.x + dx, c.y + dy, c.z + dz);
+  } else {
+    // Lower corner of the 2×2×2 block of cells whose centres surround p.
+    const std::int32_t bx = static_cast<std::int32_t>(std::floor(p.x() * l.inv_cell - 0.5));
+    const std::int32_t by = static_cast<std::int32_t>(std::floor(p.y() * l.inv_cell - 0.5));
+    const std::int32_t bz = static_cast<std::int32_t>(std::floor(p.z() * l.inv_cell - 0.5));
+    for (int dx = 0; dx <= 1; ++dx)
+      for (int dy = 0; dy <= 1; ++dy)
+        for (int dz = 0; dz <= 1; ++dz) probe(bx + dx, by + dy, bz + dz);
+  }
+  return n;
 }
 std::size_t SurfelMap::neighbours(std::size_t level, const Eigen::Vector3d& p,
                                   std::vector<std::uint32_t>& out) const {
-  out.clear();
-  for_each_neighbour(level, p, [&](std::uint32_t i) { out.push_back(i); });
+  out.resize(kMaxNeighbours);
+  out.resize(neighbours(level, p, Neighbourhood::kCells27, out.data()));
   return out.size();
 }
 
@@ -493,8 +552,11 @@ SurfelMap SurfelMap::deserialize(std::istream& in, const std::string& source) {
       r.finite_n(s.eigenvalues.data(), 3, "surfel eigenvalues");
       s.planarity = r.finite("surfel planarity");
       s.count = r.get<std::uint32_t>("surfel point count");
-      if (s.count != l.acc[ci].n || s.count < static_cast<std::uint32_t>(cfg.min_points))
+      // A dirty cell may have gained points since its surfel was computed.
+      const bool count_ok = l.acc[ci].dirty ? s.count <= l.acc[ci].n : s.count == l.acc[ci].n;
+      if (!count_ok || s.count < static_cast<std::uint32_t>(cfg.min_points))
         r.fail("surfel point count inconsistent with its cell", at_s);
+      l.shash_insert(l.cell_key[ci], static_cast<std::uint32_t>(l.surfels.size()));
       l.surfel_of_cell[ci] = static_cast<std::int32_t>(l.surfels.size());
       l.surfels.push_back(s);
       l.cell_of_surfel.push_back(ci);

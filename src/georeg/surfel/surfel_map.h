@@ -12,11 +12,13 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <iosfwd>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace georeg::surfel {
@@ -51,13 +53,24 @@ void validate(const SurfelMapConfig& c);
 /// Statistics of the points of one cell.
 struct Surfel {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();      ///< [m], frame of the map
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();       ///< sample covariance (1/(n−1)) [m²]
   Eigen::Matrix3d cov_reg = Eigen::Matrix3d::Zero();   ///< cov with clamped eigenvalues, for costs
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();       ///< sample covariance (1/(n−1)) [m²]
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();   ///< eigenvector of the smallest eigenvalue
   Eigen::Vector3d eigenvalues = Eigen::Vector3d::Zero();  ///< ascending λ0 ≤ λ1 ≤ λ2 (of cov)
   double planarity = 0.0;                              ///< (λ1 − λ0) / λ2 ∈ [0, 1]
   std::uint32_t count = 0;                             ///< points in the cell
 };
+
+/// Which cells around a query point count as its neighbourhood.
+enum class Neighbourhood {
+  kCells27,  ///< the cell containing p and its 26 neighbours (MARS)
+  kCells8,   ///< the 2×2×2 block of cells whose centres are nearest to p (trilinear-NDT style)
+};
+constexpr auto enum_entries(Neighbourhood) {
+  return std::array{std::pair{Neighbourhood::kCells27, "cells27"},
+                    std::pair{Neighbourhood::kCells8, "cells8"}};
+}
+inline constexpr std::size_t kMaxNeighbours = 27;
 
 /// Integer cell coordinates of one level.
 struct CellIndex {
@@ -105,16 +118,16 @@ class SurfelMap {
   /// Order: deterministic (x-major over the 3×3×3 block). Returns out.size().
   std::size_t neighbours(std::size_t level, const Eigen::Vector3d& p,
                          std::vector<std::uint32_t>& out) const;
-  /// Same without allocation: calls f(index) for every neighbour surfel.
+  /// Allocation-free variant: writes at most kMaxNeighbours indices of the
+  /// valid surfels of `nb` around p into out, returns how many.
+  std::size_t neighbours(std::size_t level, const Eigen::Vector3d& p, Neighbourhood nb,
+                         std::uint32_t* out) const;
+  /// Calls f(index) for every valid surfel in the 3×3×3 block around p.
   template <class F>
   void for_each_neighbour(std::size_t level, const Eigen::Vector3d& p, F&& f) const {
-    const CellIndex c = cell_of(level, p);
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          const std::int64_t i = find(level, CellIndex{c.x + dx, c.y + dy, c.z + dz});
-          if (i >= 0) f(static_cast<std::uint32_t>(i));
-        }
+    std::uint32_t idx[kMaxNeighbours];
+    const std::size_t n = neighbours(level, p, Neighbourhood::kCells27, idx);
+    for (std::size_t i = 0; i < n; ++i) f(idx[i]);
   }
 
   /// Binary serialisation (little-endian, versioned; exact round trip of

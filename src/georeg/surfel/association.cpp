@@ -1,0 +1,94 @@
+#include "georeg/surfel/association.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+
+#include <cmath>
+#include <limits>
+
+namespace georeg::surfel {
+namespace {
+
+constexpr std::size_t kChunk = 512;  // fixed chunking → deterministic output order
+
+struct Candidate {
+  std::uint32_t model;
+  double log_l;  // log N(r; 0, C) + const
+  Eigen::Matrix3d W;
+};
+
+void associate_one(std::uint32_t si, const Surfel& s, const SurfelMap& model, std::size_t level,
+                   const Eigen::Isometry3d& T, const AssociationConfig& cfg,
+                   std::vector<Candidate>& cand, std::vector<Association>& out) {
+  const Eigen::Vector3d q = T * s.mean;
+  const Eigen::Matrix3d R = T.linear();
+  const Eigen::Matrix3d RSR = R * s.cov_reg * R.transpose();
+  const auto& ms = model.surfels(level);
+  cand.clear();
+  std::uint32_t nb[kMaxNeighbours];
+  const std::size_t n_nb = model.neighbours(level, q, cfg.neighbourhood, nb);
+  for (std::size_t k = 0; k < n_nb; ++k) __builtin_prefetch(&ms[nb[k]]);
+  for (std::size_t k = 0; k < n_nb; ++k) {
+    const std::uint32_t mi = nb[k];
+    const Surfel& m = ms[mi];
+    const Eigen::Matrix3d C = m.cov_reg + RSR;
+    // Closed-form 3×3 inverse (C is SPD: both covariances are regularised).
+    const double det = C.determinant();
+    if (!(det > 0.0)) continue;
+    const Eigen::Matrix3d W = C.inverse();
+    const Eigen::Vector3d r = q - m.mean;
+    const double e2 = r.dot(W * r);
+    cand.push_back({mi, -0.5 * e2 - 0.5 * std::log(det), W});
+  }
+  if (cand.empty()) return;
+  double best = -std::numeric_limits<double>::infinity();
+  std::size_t best_i = 0;
+  for (std::size_t i = 0; i < cand.size(); ++i)
+    if (cand[i].log_l > best) {
+      best = cand[i].log_l;
+      best_i = i;
+    }
+  if (cfg.type == AssociationType::kHard) {
+    out.push_back({si, cand[best_i].model, 1.0, cand[best_i].W});
+    return;
+  }
+  // Responsibilities, computed relative to the best component (no underflow).
+  double sum = 0.0;
+  for (auto& c : cand) sum += std::exp(c.log_l - best);
+  for (auto& c : cand) {
+    const double w = std::exp(c.log_l - best) / sum;
+    if (w >= cfg.min_responsibility) out.push_back({si, c.model, w, c.W});
+  }
+}
+
+}  // namespace
+
+std::vector<Association> associate(const std::vector<Surfel>& scene, const SurfelMap& model,
+                                   std::size_t model_level, const Eigen::Isometry3d& T,
+                                   const AssociationConfig& cfg) {
+  const std::size_t n_chunks = (scene.size() + kChunk - 1) / kChunk;
+  std::vector<std::vector<Association>> parts(n_chunks);
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, n_chunks, 1),
+      [&](const tbb::blocked_range<std::size_t>& r) {
+        std::vector<Candidate> cand;
+        cand.reserve(27);
+        for (std::size_t c = r.begin(); c != r.end(); ++c) {
+          auto& out = parts[c];
+          const std::size_t end = std::min(scene.size(), (c + 1) * kChunk);
+          for (std::size_t i = c * kChunk; i < end; ++i)
+            associate_one(static_cast<std::uint32_t>(i), scene[i], model, model_level, T, cfg, cand,
+                          out);
+        }
+      },
+      tbb::simple_partitioner());
+  std::size_t total = 0;
+  for (const auto& p : parts) total += p.size();
+  std::vector<Association> out;
+  out.reserve(total);
+  for (auto& p : parts) out.insert(out.end(), p.begin(), p.end());
+  return out;
+}
+
+}  // namespace georeg::surfel

@@ -1,0 +1,116 @@
+#include "georeg/surfel/registration.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "georeg/surfel/reduction.h"
+
+
+namespace georeg::surfel {
+namespace {
+
+constexpr double kCellTol = 1e-9;  // relative tolerance when matching cell sizes
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+
+std::ptrdiff_t find_level(const SurfelMap& m, double cell) {
+  for (std::size_t l = 0; l < m.num_levels(); ++l)
+    if (std::abs(m.cell_size(l) - cell) <= kCellTol * cell) return static_cast<std::ptrdiff_t>(l);
+  return -1;
+}
+
+struct LevelPair {
+  std::size_t model, scene;
+  double cell;
+};
+
+// Levels to use: config.cell_sizes_m (in that order) or the model's levels,
+// kept when `has_scene(cell)` says the scene has that level.
+template <class HasScene>
+std::vector<LevelPair> level_pairs(const SurfelMap& model, const RegistrationConfig& cfg,
+                                   HasScene&& scene_level) {
+  std::vector<double> cells = cfg.cell_sizes_m;
+  if (cells.empty())
+    for (std::size_t l = 0; l < model.num_levels(); ++l) cells.push_back(model.cell_size(l));
+  std::vector<LevelPair> out;
+  for (double c : cells) {
+    const std::ptrdiff_t lm = find_level(model, c);
+    const std::ptrdiff_t ls = scene_level(c);
+    if (lm >= 0 && ls >= 0)
+      out.push_back({static_cast<std::size_t>(lm), static_cast<std::size_t>(ls), c});
+  }
+  return out;
+}
+
+template <class SceneOf>
+RegistrationResult run(const SurfelMap& model, const std::vector<LevelPair>& pairs,
+                       const Eigen::Isometry3d& T_init, const RegistrationConfig& cfg,
+                       bool scene_has_shape, SceneOf&& scene_of) {
+  if (model.dirty())
+    throw std::invalid_argument("register_surfels: model map has points added after finalize()");
+  RegistrationResult res;
+  res.T_model_scene = T_init;
+  const auto min_assoc = static_cast<std::size_t>(std::max(cfg.min_associations, 1));
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const auto& scene = scene_of(pairs[i].scene);
+    const LevelOptimization lo = optimize_level(scene, model, pairs[i].model, res.T_model_scene,
+                                                cfg.association, cfg.kernel, cfg.lm, min_assoc);
+    LevelResult lr;
+    lr.cell_size_m = pairs[i].cell;
+    lr.scene_surfels = scene.size();
+    lr.associations = lo.associations;
+    lr.iterations = lo.iterations;
+    lr.cost = lo.cost;
+    lr.converged = lo.converged;
+    lr.skipped = lo.iterations == 0;
+    res.levels.push_back(lr);
+    res.iterations += lo.iterations;
+    if (!lr.skipped) {  // the finest level used defines the result
+      res.T_model_scene = lo.T_model_scene;
+      res.converged = lo.converged;
+      res.information =
+          cfg.geometric_information
+              ? geometric_information(scene, model.surfels(pairs[i].model), lo.final_associations,
+                                      lo.T_model_scene, cfg.kernel, cfg.information_normal_ratio,
+                                      cfg.information_max_normal_angle_deg * kDegToRad,
+                                      scene_has_shape)
+              : lo.H;
+      res.final_cost = lo.cost;
+      res.num_associations = lo.associations;
+    }
+  }
+  return res;
+}
+
+}  // namespace
+
+RegistrationResult register_surfels(const SurfelMap& model, const SurfelMap& scene,
+                                    const Eigen::Isometry3d& T_init, const RegistrationConfig& cfg) {
+  if (scene.dirty())
+    throw std::invalid_argument("register_surfels: scene map has points added after finalize()");
+  const auto pairs = level_pairs(model, cfg, [&](double c) { return find_level(scene, c); });
+  return run(model, pairs, T_init, cfg, true,
+             [&](std::size_t l) -> const std::vector<Surfel>& { return scene.surfels(l); });
+}
+
+RegistrationResult register_points_to_surfels(const SurfelMap& model,
+                                              const std::vector<Eigen::Vector3f>& points,
+                                              const Eigen::Isometry3d& T_init,
+                                              const RegistrationConfig& cfg) {
+  std::vector<Surfel> pseudo;
+  pseudo.reserve(points.size());
+  const double s2 = cfg.point_sigma_m * cfg.point_sigma_m;
+  for (const auto& p : points) {
+    if (!p.allFinite()) continue;
+    Surfel s;
+    s.mean = p.cast<double>();
+    s.cov = s.cov_reg = s2 * Eigen::Matrix3d::Identity();
+    s.eigenvalues = Eigen::Vector3d::Constant(s2);
+    s.count = 1;
+    pseudo.push_back(s);
+  }
+  const auto pairs = level_pairs(model, cfg, [](double) { return std::ptrdiff_t{0}; });
+  return run(model, pairs, T_init, cfg, false,
+             [&](std::size_t) -> const std::vector<Surfel>& { return pseudo; });
+}
+
+}  // namespace georeg::surfel
