@@ -1,0 +1,115 @@
+#pragma once
+// Grid search over the coarse horizontal GNSS offset (and yaw without a
+// magnetometer), registration of the local map against the model from every
+// offset, plausibility check and slippage test ([P] III-C, III-D).
+//
+//   for every offset (dx, dy[, dyaw]) on a square grid of step s inside radius R:
+//     T_hyp = shift(dx, dy) · yaw(dyaw about the local map centre) · T_map_local_init
+//     T_conv = register(model surfels ← local surfels, T_hyp)          [P] III-C (MARS)
+//   merge hypotheses that converged to the same pose
+//   s_W(T_conv) on the model height map                                [P] III-D eq. (4)
+//   best = argmax s_W; kappa_local (local → model) and kappa_model (model → local)
+//   accept T_ref = best when kappa_local < tau, kappa_model < tau and s_W > gamma
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <string>
+#include <vector>
+
+#include "georeg/georef/initial_pose.h"
+#include "georeg/georef/plausibility.h"
+#include "georeg/georef/slippage.h"
+#include "georeg/model/height_map.h"
+#include "georeg/surfel/registration.h"
+#include "georeg/surfel/surfel_map.h"
+
+namespace georeg::georef {
+
+enum class YawSearch { kAuto, kOn, kOff };
+constexpr auto enum_entries(YawSearch) {
+  return std::array{std::pair{YawSearch::kAuto, "auto"}, std::pair{YawSearch::kOn, "on"},
+                    std::pair{YawSearch::kOff, "off"}};
+}
+
+struct GridSearchConfig {
+  double radius_m = 8.0;            ///< R: search radius [m] ([P] III-C; the paper times 8 m)
+  double step_m = 2.0;              ///< s: grid step [m] ([P] III-C: "e.g. 2 m"; timed with 4 m)
+  YawSearch yaw_search = YawSearch::kAuto;  ///< auto: only without a magnetometer ([P] III-C)
+  double yaw_range_deg = 180.0;     ///< yaw offsets in [-range, range) [deg]
+  double yaw_step_deg = 15.0;       ///< yaw offset step [deg]
+  double merge_translation_m = 0.1; ///< converged poses closer than this ... [m]
+  double merge_rotation_deg = 0.5;  ///< ... and this are one hypothesis [deg]
+  surfel::RegistrationConfig registration;
+};
+template <class V>
+void describe(V& v, GridSearchConfig& c) {
+  v.field("radius_m", c.radius_m, "grid search radius R [m] ([P] III-C)").range(0.0, 1000.0);
+  v.field("step_m", c.step_m, "grid step s [m] ([P] III-C)").range(0.01, 1000.0);
+  v.field("yaw_search", c.yaw_search, "search yaw offsets too: auto (without magnetometer), on, off");
+  v.field("yaw_range_deg", c.yaw_range_deg, "yaw offsets in [-range, range) [deg]").range(0.0, 180.0);
+  v.field("yaw_step_deg", c.yaw_step_deg, "yaw offset step [deg]").range(0.1, 360.0);
+  v.field("merge_translation_m", c.merge_translation_m,
+          "hypotheses converged closer than this are merged [m]").range(0.0, 100.0);
+  v.field("merge_rotation_deg", c.merge_rotation_deg,
+          "... and closer than this in rotation [deg]").range(0.0, 180.0);
+  v.section("registration", c.registration, "registration of the local map against the model (MARS)");
+}
+
+struct AcceptanceConfig {
+  double gamma = 0.8;    ///< s_W must exceed this ([P] III-D "s_W above gamma")
+  double tau = 100.0;    ///< both condition numbers must stay below this ([P] III-D "kappa below tau");
+                         ///< tests: a box scene gives ~20-30, a corridor ~900/inf, ground only ~5000/inf
+  SlippageConfig slippage;
+};
+template <class V>
+void describe(V& v, AcceptanceConfig& c) {
+  v.field("gamma", c.gamma, "plausibility threshold: accept only when s_W > gamma ([P] III-D)").range(0.0, 1.0);
+  v.field("tau", c.tau, "slippage threshold: accept only when both kappa < tau ([P] III-D)").range(1.0, 1e12);
+  v.section("slippage", c.slippage, "slippage test ([P] III-D)");
+}
+
+/// What the grid search needs of a local map W (all in the local map's frame,
+/// normally the odometry frame).
+struct LocalMapInput {
+  const surfel::SurfelMap* surfels = nullptr;  ///< finalized surfel map of W
+  std::vector<ScanRays> scans;                 ///< voxel-filtered scans with sensor origins
+  Eigen::Isometry3d T_map_local_init = Eigen::Isometry3d::Identity();  ///< initial pose ([P] III-C)
+  Eigen::Vector3d center_local = Eigen::Vector3d::Zero();  ///< yaw hypotheses rotate about this point
+  bool search_yaw = false;  ///< resolved yaw search (no magnetometer)
+};
+
+struct Hypothesis {
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();  ///< initial (dx [m], dy [m], dyaw [rad])
+  Eigen::Isometry3d T_init = Eigen::Isometry3d::Identity();
+  surfel::RegistrationResult registration;           ///< T_model_scene = converged T_map_local
+  PlausibilityResult plausibility;                   ///< at the converged pose
+  int merged = 1;                                    ///< hypotheses that converged here
+};
+
+struct RefinementResult {
+  bool accepted = false;
+  std::string reason;                   ///< why rejected (empty when accepted)
+  Eigen::Isometry3d T_ref = Eigen::Isometry3d::Identity();  ///< best converged T_map_local
+  double score = 0.0;                   ///< s_W of the best hypothesis
+  double kappa_local = 0.0;             ///< local → model
+  double kappa_model = 0.0;             ///< model → local
+  surfel::Matrix6d information = surfel::Matrix6d::Zero();  ///< of T_ref (right perturbation, local frame)
+  std::size_t n_hypotheses = 0;         ///< offsets tried
+  std::size_t n_unique = 0;             ///< after merging
+  double search_ms = 0.0;               ///< registration + scoring wall time
+  std::vector<Hypothesis> hypotheses;   ///< unique hypotheses, best first
+};
+
+/// The offsets of the grid: (dx, dy, dyaw) with dx² + dy² ≤ R², dyaw only with yaw search.
+std::vector<Eigen::Vector3d> grid_offsets(const GridSearchConfig& config, bool search_yaw);
+
+/// T_hyp = shift(dx, dy) · rotation dyaw about the local map centre · T_init.
+Eigen::Isometry3d apply_offset(const Eigen::Isometry3d& T_map_local_init, const Eigen::Vector3d& center_local,
+                               const Eigen::Vector3d& offset);
+
+/// The whole refinement of one local map. Hypotheses run in parallel (TBB).
+RefinementResult refine_local_map(const surfel::SurfelMap& model_surfels, const model::HeightMap& height_map,
+                                  const LocalMapInput& local, const GridSearchConfig& grid,
+                                  const PlausibilityConfig& plausibility, const AcceptanceConfig& acceptance);
+
+}  // namespace georeg::georef

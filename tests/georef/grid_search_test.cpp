@@ -1,0 +1,225 @@
+#include "georeg/georef/grid_search.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+using namespace georeg;
+using Eigen::Vector3d;
+
+namespace {
+
+struct Box {
+  double x0, x1, y0, y1, h;
+};
+
+// A synthetic scene: flat ground at z = 0 over [-40, 40]^2 plus boxes, and/or
+// two long parallel walls (corridor).
+struct Scene {
+  std::vector<Box> boxes;
+  bool corridor = false;  // walls at y = +-6, all along x
+  bool ground = true;
+
+  double height(double x, double y) const {
+    double h = ground ? 0.0 : std::nan("");
+    for (const auto& b : boxes) {
+      if (x >= b.x0 && x < b.x1 && y >= b.y0 && y < b.y1) h = std::max(ground ? h : 0.0, b.h);
+    }
+    if (corridor && (std::abs(y - 6.0) < 0.15 || std::abs(y + 6.0) < 0.15)) h = 8.0;
+    return h;
+  }
+
+  // Dense samples of the scene surfaces (the "model cloud").
+  std::vector<Vector3d> samples(double step) const {
+    std::vector<Vector3d> out;
+    for (double x = -40; x < 40; x += step) {
+      for (double y = -40; y < 40; y += step) {
+        const double h = height(x, y);
+        if (!std::isnan(h)) out.emplace_back(x, y, h);
+      }
+    }
+    auto wall = [&](Vector3d a, Vector3d b, double h) {
+      const double len = (b - a).norm();
+      for (double s = 0; s < len; s += step) {
+        for (double z = 0; z < h; z += step) {
+          Vector3d p = a + (b - a) * (s / len);
+          p.z() = z;
+          out.push_back(p);
+        }
+      }
+    };
+    for (const auto& b : boxes) {
+      wall({b.x0, b.y0, 0}, {b.x1, b.y0, 0}, b.h);
+      wall({b.x1, b.y0, 0}, {b.x1, b.y1, 0}, b.h);
+      wall({b.x1, b.y1, 0}, {b.x0, b.y1, 0}, b.h);
+      wall({b.x0, b.y1, 0}, {b.x0, b.y0, 0}, b.h);
+    }
+    if (corridor) {
+      wall({-40, 6, 0}, {40, 6, 0}, 8.0);
+      wall({-40, -6, 0}, {40, -6, 0}, 8.0);
+    }
+    return out;
+  }
+};
+
+model::HeightMap rasterize(const Scene& s) {
+  model::HeightMap m(-40.0, -40.0, 0.25, 320, 320);
+  for (int iy = 0; iy < m.ny(); ++iy) {
+    for (int ix = 0; ix < m.nx(); ++ix) {
+      m.data()[static_cast<std::size_t>(iy) * m.nx() + ix] = float(s.height(m.center_x(ix), m.center_y(iy)));
+    }
+  }
+  return m;
+}
+
+// A LiDAR scan by ray marching the scene's height field from `o` (map frame).
+std::vector<Vector3d> cast_scan(const Scene& s, const Vector3d& o, std::mt19937& rng) {
+  std::normal_distribution<double> noise(0.0, 0.02);
+  std::vector<Vector3d> pts;
+  for (int a = 0; a < 360; a += 2) {
+    for (int e = -60; e <= 10; e += 3) {
+      const double az = a * M_PI / 180.0, el = e * M_PI / 180.0;
+      const Vector3d d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+      for (double r = 0.5; r < 35.0; r += 0.02) {
+        const Vector3d p = o + r * d;
+        if (std::abs(p.x()) >= 40 || std::abs(p.y()) >= 40) break;
+        const double h = s.height(p.x(), p.y());
+        if (!std::isnan(h) && p.z() <= h) {
+          pts.push_back(o + (r - 0.01 + noise(rng)) * d);  // mid of the last 2 cm step
+          break;
+        }
+      }
+    }
+  }
+  return pts;
+}
+
+struct Fixture {
+  surfel::SurfelMap model{surfel::SurfelMapConfig{}};
+  surfel::SurfelMap local{surfel::SurfelMapConfig{}};
+  model::HeightMap hmap;
+  georef::LocalMapInput input;
+  Eigen::Isometry3d T_map_local_true = Eigen::Isometry3d::Identity();
+};
+
+void build(const Scene& s, Fixture& f, const Eigen::Vector3d& init_error) {
+  for (const auto& p : s.samples(0.15)) f.model.add(p);
+  f.model.finalize();
+  f.hmap = rasterize(s);
+  // Local frame: rotated by 20 deg and shifted (like an odometry frame).
+  f.T_map_local_true.linear() = georef::rot_z(20.0 * M_PI / 180.0);
+  f.T_map_local_true.translation() = Vector3d(3.0, -2.0, 0.5);
+  const Eigen::Isometry3d T_local_map = f.T_map_local_true.inverse();
+  std::mt19937 rng(42);
+  for (const Vector3d& o_map : {Vector3d(-4, 0, 6), Vector3d(0, 1, 6), Vector3d(4, 0, 6)}) {
+    const auto pts = cast_scan(s, o_map, rng);
+    georef::ScanRays scan;
+    scan.origin = T_local_map * o_map;
+    std::vector<Eigen::Vector3f> local_pts;
+    for (const auto& p : pts) local_pts.push_back((T_local_map * p).cast<float>());
+    for (const auto& p : local_pts) f.local.add(p.cast<double>());
+    scan.points = georef::voxel_filter(local_pts, 0.5);
+    f.input.scans.push_back(scan);
+  }
+  f.local.finalize();
+  f.input.surfels = &f.local;
+  f.input.center_local = T_local_map * Vector3d(0, 0, 6);
+  f.input.T_map_local_init = georef::apply_offset(f.T_map_local_true, f.input.center_local, init_error);
+}
+
+}  // namespace
+
+TEST(GridOffsets, SquareGridInsideRadius) {
+  georef::GridSearchConfig c;
+  c.radius_m = 8.0;
+  c.step_m = 4.0;
+  const auto o = georef::grid_offsets(c, false);
+  // Points of the 4 m grid with |d| <= 8: (0,0), 4 axis at 4, 4 axis at 8, 4 diagonals at 5.66.
+  EXPECT_EQ(o.size(), 13u);
+  EXPECT_EQ(o.front(), Vector3d::Zero());
+  c.step_m = 2.0;
+  EXPECT_EQ(georef::grid_offsets(c, false).size(), 49u);
+  c.yaw_step_deg = 90.0;
+  c.yaw_range_deg = 180.0;
+  EXPECT_EQ(georef::grid_offsets(c, true).size(), 4u * 49u);
+}
+
+TEST(GridSearch, RecoversLargeHorizontalOffsetAndAccepts) {
+  Scene s;
+  s.boxes = {{8, 16, -10, 4, 10}, {-18, -9, 5, 15, 14}, {-6, 2, -20, -12, 7}};
+  Fixture f;
+  build(s, f, Vector3d(6.5, -5.0, 0.0));  // beyond the registration basin, inside R = 8 m
+  const auto r = georef::refine_local_map(f.model, f.hmap, f.input, {}, {}, {});
+  std::printf("kappa local %.1f model %.1f s_W %.3f unique %zu of %zu: %s\n", r.kappa_local, r.kappa_model,
+              r.score, r.n_unique, r.n_hypotheses, r.reason.c_str());
+  for (std::size_t i = 0; i < std::min<std::size_t>(4, r.hypotheses.size()); ++i) {
+    const auto& h = r.hypotheses[i];
+    std::printf("  hyp %zu: s_W %.3f err %.3f m rot %.2f deg cost %.1f conv %d it %d\n", i, h.plausibility.s_W,
+                (h.registration.T_model_scene * f.input.center_local - f.T_map_local_true * f.input.center_local).norm(),
+                Eigen::AngleAxisd(h.registration.T_model_scene.linear().transpose() * f.T_map_local_true.linear()).angle() * 57.3,
+                h.registration.final_cost, int(h.registration.converged), h.registration.iterations);
+  }
+  ASSERT_TRUE(r.accepted) << r.reason;
+  // Position error at the local map's centre (the body position at t_ref).
+  const Vector3d c = f.input.center_local;
+  // The grid search must land in the right basin; the final precision is the
+  // registration's (tests/surfel) on this sparse ray-marched toy scan.
+  EXPECT_LT((r.T_ref * c - f.T_map_local_true * c).norm(), 0.25);
+  EXPECT_LT(Eigen::AngleAxisd(r.T_ref.linear().transpose() * f.T_map_local_true.linear()).angle(),
+            2.0 * M_PI / 180.0);
+  EXPECT_GT(r.score, 0.85);
+  // Every other distinct minimum is metres away and scores clearly lower.
+  ASSERT_GT(r.hypotheses.size(), 1u);
+  EXPECT_LT(r.hypotheses[1].plausibility.s_W, r.score - 0.05);
+  EXPECT_GT(r.n_hypotheses, r.n_unique);  // merging happened
+  // The plain registration from the initial guess alone does not get there.
+  const auto direct = surfel::register_surfels(f.model, f.local, f.input.T_map_local_init, {});
+  EXPECT_GT((direct.T_model_scene.translation() - f.T_map_local_true.translation()).norm(), 0.5);
+}
+
+TEST(GridSearch, CorridorIsRejectedBySlippage) {
+  Scene s;
+  s.corridor = true;
+  Fixture f;
+  build(s, f, Vector3d(1.0, 0.5, 0.0));
+  const auto r = georef::refine_local_map(f.model, f.hmap, f.input, {}, {}, {});
+  std::printf("kappa local %.1f model %.1f s_W %.3f unique %zu of %zu: %s\n", r.kappa_local, r.kappa_model,
+              r.score, r.n_unique, r.n_hypotheses, r.reason.c_str());
+  EXPECT_FALSE(r.accepted);
+  EXPECT_GT(std::max(r.kappa_local, r.kappa_model), georef::AcceptanceConfig{}.tau);
+  EXPECT_NE(r.reason.find("slippage"), std::string::npos) << r.reason;
+}
+
+TEST(GridSearch, GroundOnlyIsRejected) {
+  Scene s;
+  Fixture f;
+  build(s, f, Vector3d(1.0, 0.5, 0.0));
+  const auto r = georef::refine_local_map(f.model, f.hmap, f.input, {}, {}, {});
+  std::printf("kappa local %.1f model %.1f s_W %.3f unique %zu of %zu: %s\n", r.kappa_local, r.kappa_model,
+              r.score, r.n_unique, r.n_hypotheses, r.reason.c_str());
+  EXPECT_FALSE(r.accepted);
+  EXPECT_NE(r.reason.find("slippage"), std::string::npos) << r.reason;
+}
+
+TEST(GridSearch, EmptyLocalMapAndMapOutsideModelGiveReasons) {
+  Fixture f;
+  Scene s;
+  s.boxes = {{8, 16, -10, 4, 10}};
+  for (const auto& p : s.samples(0.3)) f.model.add(p);
+  f.model.finalize();
+  f.hmap = rasterize(s);
+  georef::LocalMapInput empty;
+  empty.surfels = &f.local;
+  auto r = georef::refine_local_map(f.model, f.hmap, empty, {}, {}, {});
+  EXPECT_FALSE(r.accepted);
+  EXPECT_NE(r.reason.find("empty"), std::string::npos);
+  // A local map 1 km away from the model.
+  for (const auto& p : s.samples(0.3)) f.local.add(p + Vector3d(1000, 0, 0));
+  f.local.finalize();
+  georef::LocalMapInput far;
+  far.surfels = &f.local;
+  r = georef::refine_local_map(f.model, f.hmap, far, {}, {}, {});
+  EXPECT_FALSE(r.accepted);
+  EXPECT_NE(r.reason.find("outside"), std::string::npos) << r.reason;
+}
