@@ -12,12 +12,21 @@ cmake --build --preset release -j "$(nproc)" --target georeg
 georeg=./build/release/apps/georeg/georeg
 out=${1:-build/demo}
 rm -rf "$out" && mkdir -p "$out"
+has() { "$georeg" "$1" --help >/dev/null 2>&1; }
+if ! has simulate; then
+  echo "demo: this build has no 'simulate' stage yet; the most complete real stage is:"
+  "$georeg" info
+  exit 0
+fi
 echo "demo: stages available so far: simulate -> model build -> model info"
 echo "demo: (odometry, grid search, pose graph and the evaluation are not wired into a CLI yet)"
 "$georeg" simulate --scenario ci --out "$out/flight"
-models=("$out"/flight/truth/model/*)
+if ! has model; then
+  echo "demo: dataset written to $out/flight (no 'model' stage in this build yet)"
+  exit 0
+fi
 args=()
-for f in "${models[@]}"; do
+for f in "$out"/flight/truth/model/*; do
   case "$f" in
     *.gml) args+=(--citygml "$f") ;;
     *.tif) args+=(--dem "$f") ;;
