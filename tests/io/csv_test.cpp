@@ -168,3 +168,17 @@ TEST(NumberText, StrictParsingAndExactFormatting) {
 
 }  // namespace
 }  // namespace georeg::io
+
+namespace georeg::io {
+namespace {
+TEST(TextFuzzSeeds, CsvSeedsAreValid) {
+  const std::string corpus = std::string(GEOREG_SOURCE_DIR) + "/fuzz/corpus/csv";
+  for (const char* name : {"/gnss.csv", "/scans_crlf.csv"}) {
+    CsvReader r(corpus + name);
+    std::size_t rows = 0;
+    while (r.next()) ++rows;
+    EXPECT_GE(rows, 2u) << name;
+  }
+}
+}  // namespace
+}  // namespace georeg::io

@@ -125,3 +125,13 @@ TEST(Tum, WriterRefusesWhatTheReaderWould) {
 
 }  // namespace
 }  // namespace georeg::io
+
+namespace georeg::io {
+namespace {
+// The fuzzing seeds of fuzz/corpus/{tum,csv} are valid files (docs/fuzzing.md).
+TEST(TextFuzzSeeds, AreValid) {
+  const std::string corpus = std::string(GEOREG_SOURCE_DIR) + "/fuzz/corpus";
+  EXPECT_EQ(read_tum(corpus + "/tum/two_poses.tum").size(), 2u);
+}
+}  // namespace
+}  // namespace georeg::io

@@ -226,7 +226,7 @@ CsvWriter& CsvWriter::add(std::string_view text) {
   const bool quote = text.find_first_of(",\"\n\r") != std::string_view::npos ||
                      (!text.empty() && (text.front() == ' ' || text.back() == ' ' || text.front() == '\t' ||
                                         text.back() == '\t' || text.front() == '#'));
-  if (text.find_first_of("\n\r") != std::string_view::npos)
+  if (text.find('\n') != std::string_view::npos)
     throw std::invalid_argument("CsvWriter: a field may not contain a line break");
   if (!quote) {
     row_ += text;
@@ -245,6 +245,7 @@ void CsvWriter::end_row() {
   if (in_row_ != columns_)
     throw std::logic_error("CsvWriter(" + name_ + "): row with " + std::to_string(in_row_) +
                            " fields, header has " + std::to_string(columns_));
+  if (row_.empty()) row_ = "\"\"";  // one empty field: a blank line would be skipped on reading
   row_ += '\n';
   out_->write(row_.data(), static_cast<std::streamsize>(row_.size()));
   row_.clear();

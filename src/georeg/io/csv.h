@@ -82,7 +82,7 @@ class CsvWriter {
   CsvWriter& add(double v);
   CsvWriter& add_time(double t);  ///< format_time(): "%.9f" when exact
   CsvWriter& add_int(long long v);
-  CsvWriter& add(std::string_view text);  ///< quoted when it contains , " # or spaces at the ends
+  CsvWriter& add(std::string_view text);  ///< quoted when it contains , " CR, starts with #, or has spaces at the ends; LF -> std::invalid_argument
   /// Ends the row; std::logic_error when the field count differs from the header.
   void end_row();
   std::size_t rows() const { return rows_; }
