@@ -13,3 +13,8 @@ endif()
 if(TARGET georeg_geo)
   target_link_libraries(georeg_model PUBLIC georeg::geo)
 endif()
+# model_builder reads ALS roof points with io's LAS reader; model_cache writes
+# the optional sample cloud with io's PLY/LAS writers.
+if(TARGET georeg_io)
+  target_link_libraries(georeg_model PRIVATE georeg::io)
+endif()

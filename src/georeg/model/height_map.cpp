@@ -7,6 +7,7 @@
 #include <array>
 #include <stdexcept>
 
+#include "georeg/common/error.h"
 #include "georeg/model/dem.h"
 
 namespace georeg::model {
@@ -48,12 +49,19 @@ HeightMap::HeightMap(double x_min, double y_min, double cell_m, int nx, int ny)
   h_.assign(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny), std::numeric_limits<float>::quiet_NaN());
 }
 
-HeightMap HeightMap::covering(double x_min, double y_min, double x_max, double y_max, double cell_m) {
+HeightMap HeightMap::covering(double x_min, double y_min, double x_max, double y_max, double cell_m,
+                              double max_cells) {
   if (!(x_max >= x_min && y_max >= y_min)) return HeightMap(0.0, 0.0, cell_m, 0, 0);
   const double x0 = std::floor(x_min / cell_m) * cell_m, y0 = std::floor(y_min / cell_m) * cell_m;
-  const int nx = std::max(1, static_cast<int>(std::ceil((x_max - x0) / cell_m)));
-  const int ny = std::max(1, static_cast<int>(std::ceil((y_max - y0) / cell_m)));
-  return HeightMap(x0, y0, cell_m, nx, ny);
+  const double nx = std::max(1.0, std::ceil((x_max - x0) / cell_m));
+  const double ny = std::max(1.0, std::ceil((y_max - y0) / cell_m));
+  if (!(nx * ny <= max_cells))
+    throw InputError("height map", "",
+                     "the model spans " + std::to_string((x_max - x_min) / 1000.0) + " x " +
+                         std::to_string((y_max - y_min) / 1000.0) + " km: " + std::to_string(nx * ny) +
+                         " cells of " + std::to_string(cell_m) + " m exceed height_map.max_cells; inputs far apart "
+                         "(mixed CRSs or units?) or raise height_map.cell_m");
+  return HeightMap(x0, y0, cell_m, static_cast<int>(nx), static_cast<int>(ny));
 }
 
 std::size_t HeightMap::filled_cells() const {

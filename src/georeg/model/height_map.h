@@ -23,12 +23,16 @@ struct HeightMapConfig {
   /// Cell edge length [m]. [P] does not state one; 0.25 m keeps a LoD2 wall
   /// (±0.5 m accurate) within one or two cells and a 1 km² tile at 64 MB.
   double cell_m = 0.25;
+  /// Refuse height maps with more cells than this (4e8 float cells = 1.6 GB,
+  /// 25 km^2 at 0.25 m): a larger extent means inputs far apart or a too fine cell.
+  double max_cells = 4.0e8;
 };
 
 template <class V>
 void describe(V& v, HeightMapConfig& c) {
   v.field("cell_m", c.cell_m, "height-map cell size [m] ([P] III-D; 0.25 m default, not given in [P])")
       .range(0.01, 100.0);
+  v.field("max_cells", c.max_cells, "refuse height maps with more cells than this (memory guard)").range(1.0, 1e11);
 }
 
 class HeightMap {
@@ -37,8 +41,10 @@ class HeightMap {
   /// An empty (all-NaN) map of nx × ny cells with its south-west corner at (x_min, y_min), map frame.
   HeightMap(double x_min, double y_min, double cell_m, int nx, int ny);
   /// A map covering [x_min, x_max] × [y_min, y_max] (map frame): the corner is
-  /// snapped down to a multiple of the cell size, the size rounded up.
-  static HeightMap covering(double x_min, double y_min, double x_max, double y_max, double cell_m);
+  /// snapped down to a multiple of the cell size, the size rounded up. Throws
+  /// InputError when it would have more than max_cells cells.
+  static HeightMap covering(double x_min, double y_min, double x_max, double y_max, double cell_m,
+                            double max_cells = 4.0e8);
 
   int nx() const { return nx_; }
   int ny() const { return ny_; }

@@ -63,8 +63,10 @@ std::uint64_t mix(std::int32_t x, std::int32_t y, std::int32_t z) {
 std::int32_t quantise(double v, double inv_q) {
   const double q = std::floor(v * inv_q + 0.5);
   if (!(std::abs(q) < 2.0e9))
-    throw std::out_of_range("VertexDeduplicator: map-frame coordinate " + std::to_string(v) +
-                            " too far from the origin for the deduplication grid");
+    throw InputError("model samples", "",
+                     "map-frame coordinate " + std::to_string(v) +
+                         " m is too far from the origin for the deduplication grid; inputs far apart "
+                         "(mixed CRSs or units?) or a bad --origin");
   return static_cast<std::int32_t>(q);
 }
 }  // namespace
@@ -101,7 +103,7 @@ bool VertexDeduplicator::insert(const Eigen::Vector3d& p) {
 
 // ---- triangles ----------------------------------------------------------------------------
 
-void sample_triangles(const std::vector<Triangle>& triangles, const Eigen::Vector3d& origin,
+void sample_triangles(std::span<const Triangle> triangles, const Eigen::Vector3d& origin,
                       const SamplingConfig& config, VertexDeduplicator& dedup, const SampleSink& sink,
                       SamplingStats* stats) {
   SamplingStats local;

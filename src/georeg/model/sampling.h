@@ -24,6 +24,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <vector>
 
 #include "georeg/model/city_model.h"
@@ -150,7 +151,7 @@ class VertexDeduplicator {
 /// deduplicated vertices to `sink` in the map frame (world − origin).
 /// Triangles with non-finite vertices are skipped and counted; a triangle
 /// needing more than max_subtriangles throws InputError.
-void sample_triangles(const std::vector<Triangle>& triangles, const Eigen::Vector3d& origin,
+void sample_triangles(std::span<const Triangle> triangles, const Eigen::Vector3d& origin,
                       const SamplingConfig& config, VertexDeduplicator& dedup, const SampleSink& sink,
                       SamplingStats* stats = nullptr);
 
