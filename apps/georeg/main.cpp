@@ -29,7 +29,6 @@ int main(int argc, char** argv) {
 
   cli::add_info_command(app);
   cli::add_model_command(app);
-  cli::add_simulate_command(app);
 
   try {
     app.parse(argc, argv);
