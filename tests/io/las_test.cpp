@@ -471,3 +471,20 @@ TEST(LasErrors, NonFiniteScaleOffsetAndBounds) {
 
 }  // namespace
 }  // namespace georeg::io
+
+namespace georeg::io {
+namespace {
+// The fuzzing seeds (fuzz/make_corpus.py, assembled from the format
+// descriptions, not by georeg) must all be valid files.
+TEST(LasCorpus, FuzzSeedsAreValidFiles) {
+  const std::filesystem::path dir = std::filesystem::path(GEOREG_SOURCE_DIR) / "fuzz" / "corpus" / "las";
+  std::size_t n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    SCOPED_TRACE(e.path().string());
+    EXPECT_NO_THROW(read_las(e.path().string()));
+    ++n;
+  }
+  EXPECT_GE(n, 3u);
+}
+}  // namespace
+}  // namespace georeg::io

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -299,6 +300,8 @@ TEST(PcdErrors, HeaderProblemsNameTheLine) {
                      "WIDTH <non-negative integer>");
   expect_input_error([] { parse("FIELDS x x\nSIZE 4 4\nTYPE F F\nWIDTH 0\nDATA binary\n", "dup.pcd"); }, "dup.pcd",
                      "field 'x'", "named twice");
+  expect_input_error([] { parse("FIELDS a b\nSIZE 4 4\nTYPE F F\nCOUNT 65536 1\nWIDTH 0\nDATA binary\n", "v.pcd"); },
+                     "v.pcd", "line 6", "65537 values per point");
   expect_input_error([] { parse(std::string(200000, 'A'), "bin.pcd"); }, "bin.pcd", "byte 0", "not a text header");
 }
 
@@ -363,5 +366,22 @@ TEST(PcdErrors, AsciiRowsNameTheLine) {
   expect_input_error([&] { parse(u + "-1\n", "u.pcd"); }, "u.pcd", "line 6", "not a valid U1");
 }
 
+}  // namespace
+}  // namespace georeg::io
+
+namespace georeg::io {
+namespace {
+// The fuzzing seeds (fuzz/make_corpus.py, assembled from the format
+// descriptions, not by georeg) must all be valid files.
+TEST(PcdCorpus, FuzzSeedsAreValidFiles) {
+  const std::filesystem::path dir = std::filesystem::path(GEOREG_SOURCE_DIR) / "fuzz" / "corpus" / "pcd";
+  std::size_t n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    SCOPED_TRACE(e.path().string());
+    EXPECT_NO_THROW(read_pcd(e.path().string()));
+    ++n;
+  }
+  EXPECT_GE(n, 3u);
+}
 }  // namespace
 }  // namespace georeg::io

@@ -302,6 +302,23 @@ TEST(Ply, MapKeepsMillimetresInTheWorldCrs) {
   std::filesystem::remove(path);
 }
 
+TEST(Ply, ElementsWithoutPropertiesCarryNoData) {
+  const std::string s = "ply\nformat binary_little_endian 1.0\nelement nothing 1000000000000\nelement vertex 1\n"
+                        "property float x\nproperty float y\nproperty float z\nend_header\n" +
+                        std::string("\0\0\x80\x3f\0\0\0\x40\0\0\x40\x40", 12);
+  const PlyFile f = parse(s);
+  ASSERT_EQ(f.elements.size(), 2u);
+  EXPECT_EQ(f.elements[0].count, 1000000000000u);
+  EXPECT_EQ(f.elements[1].scalars.at("z").get(0), 3.0);
+  for (PlyFormat fmt : {PlyFormat::kAscii, PlyFormat::kBinaryBigEndian}) {
+    PlyFile g = f;
+    g.format = fmt;
+    std::stringstream ss;
+    write_ply(ss, g);  // must not loop over 10^12 empty rows
+    EXPECT_EQ(parse(ss.str()).elements[1].scalars.at("y").get(0), 2.0);
+  }
+}
+
 TEST(Ply, WriterRejectsInconsistentTables) {
   PlyFile f;
   PlyElement v;
@@ -419,5 +436,22 @@ TEST(PlyErrors, ScanContentChecks) {
                      "point 0: ring 2.5");
 }
 
+}  // namespace
+}  // namespace georeg::io
+
+namespace georeg::io {
+namespace {
+// The fuzzing seeds (fuzz/make_corpus.py, assembled from the format
+// descriptions, not by georeg) must all be valid files.
+TEST(PlyCorpus, FuzzSeedsAreValidFiles) {
+  const std::filesystem::path dir = std::filesystem::path(GEOREG_SOURCE_DIR) / "fuzz" / "corpus" / "ply";
+  std::size_t n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    SCOPED_TRACE(e.path().string());
+    EXPECT_NO_THROW(read_ply(e.path().string()));
+    ++n;
+  }
+  EXPECT_GE(n, 3u);
+}
 }  // namespace
 }  // namespace georeg::io

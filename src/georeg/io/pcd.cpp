@@ -27,8 +27,10 @@ using detail::ByteReader;
 
 constexpr std::size_t kMaxToken = 512;
 constexpr std::size_t kBlockBytes = std::size_t{1} << 20;
-/// Longest COUNT accepted for one field (PCL descriptors reach a few hundred).
+/// Longest COUNT accepted for one field, and most values per point in all
+/// (PCL's largest descriptors have a few hundred; each value is a column).
 constexpr std::size_t kMaxFieldCount = 1 << 16;
+constexpr std::size_t kMaxValuesPerPoint = 1 << 16;
 
 std::vector<std::string> split_ws(const std::string& s) {
   std::vector<std::string> out;
@@ -173,6 +175,12 @@ ParsedHeader parse_header(ByteReader& r) {
       }
     }
     h.fields.push_back(f);
+  }
+  std::size_t values = 0;
+  for (const auto& f : h.fields) values += f.count;
+  if (values > kMaxValuesPerPoint) {
+    throw err("FIELDS × COUNT gives " + std::to_string(values) + " values per point, at most " +
+              std::to_string(kMaxValuesPerPoint) + " are supported");
   }
   if (h.height != 0 && h.width > std::numeric_limits<std::uint64_t>::max() / h.height) {
     throw err("WIDTH × HEIGHT overflows");

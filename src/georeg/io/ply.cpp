@@ -583,6 +583,7 @@ void write_ply(std::ostream& out, const PlyFile& file) {
   for (std::size_t k = 0; k < file.elements.size(); ++k) {
     const auto& e = file.elements[k];
     const auto& order = orders[k];
+    if (order.empty()) continue;  // rows without properties carry no bytes (nor text)
     std::vector<const unsigned char*> base(order.size(), nullptr);
     for (std::size_t j = 0; j < order.size(); ++j) {
       if (order[j].column && e.count) base[j] = order[j].column->row_bytes(0);
