@@ -310,7 +310,9 @@ std::vector<Eigen::Vector2d> simplify(const FreeGrid& g, const std::vector<Eigen
 Route plan_auto_route(const FlightConfig& c, const FlightEnvironment& env, Rng& rng, const std::string& source) {
   const FlightLimits& L = c.limits;
   const double agl_min = std::max(L.min_height_agl_m, c.height_agl_m - c.height_variation_m);
-  const double r_req = L.min_clearance_m + c.clearance_margin_m;
+  // Distances are measured between cell centres: an obstacle may reach half a
+  // cell diagonal closer than its cell's centre.
+  const double r_req = L.min_clearance_m + c.clearance_margin_m + 0.5 * std::numbers::sqrt2 * c.plan_cell_m;
   FreeGrid g = build_free_grid(c, env, agl_min);
   const int comp = label_components(g, r_req);
   if (comp < 0)
@@ -329,6 +331,22 @@ Route plan_auto_route(const FlightConfig& c, const FlightEnvironment& env, Rng& 
     const Eigen::Vector2d p = centre + Eigen::Vector2d(half.x() * std::cos(a), half.y() * std::sin(a)) * s;
     const std::size_t cell = nearest_in_component(g, comp, p);
     if (anchors.empty() || anchors.back() != cell) anchors.push_back(cell);
+  }
+  // Places to visit join the loop in the order of their angle around the centre.
+  if (!env.visit_points.empty()) {
+    std::vector<std::pair<double, std::size_t>> ordered;
+    const auto angle_of = [&](const Eigen::Vector2d& p) {
+      const double a = std::atan2(p.y() - centre.y(), p.x() - centre.x()) - phase;
+      return a - 2.0 * kPi * std::floor(a / (2.0 * kPi));
+    };
+    for (std::size_t cell : anchors)
+      ordered.push_back({angle_of(g.centre(static_cast<int>(cell % g.nx), static_cast<int>(cell / g.nx))), cell});
+    for (const auto& p : env.visit_points) ordered.push_back({angle_of(p), nearest_in_component(g, comp, p)});
+    std::stable_sort(ordered.begin(), ordered.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    anchors.clear();
+    for (const auto& [a, cell] : ordered)
+      if (anchors.empty() || anchors.back() != cell) anchors.push_back(cell);
   }
   if (anchors.size() < 2)
     throw InputError(source, InputError::field("flight.loop_radius_fraction"),
@@ -762,7 +780,7 @@ GeneratedTrajectory generate_trajectory(const FlightConfig& c, const FlightEnvir
   const std::vector<PathSample> path = dense_path(out.route, c);
   const TimeLaw law = time_law(path, c);
 
-  const double window = c.smoothing_window_s > 0.0 ? c.smoothing_window_s : 2.0 * L.plan_accel_mps2 / L.max_jerk_mps3;
+  const double window = c.smoothing_window_s > 0.0 ? c.smoothing_window_s : 4.0 * L.plan_accel_mps2 / L.max_jerk_mps3;
   const int half = static_cast<int>(std::round(0.5 * window / kStep));
   // Pre-roll: hold at the start so the spline's first knots and the filter see rest.
   const double pre = 2.0 * window + 4.0 * c.knot_dt_s + 1.0;

@@ -134,7 +134,7 @@ struct FlightConfig {
   double plan_cell_m = 1.0;          ///< auto: grid cell of the route planner [m]
   double street_centre_weight = 2.0; ///< auto: planner cost for running close to obstacles (keeps to street centres)
   double clearance_margin_m = 2.0;   ///< auto: extra distance the route keeps beyond min_clearance_m (corner cuts) [m]
-  double smoothing_window_s = 0.0;   ///< jerk smoothing window [s]; 0 = 2·plan_accel/max_jerk
+  double smoothing_window_s = 0.0;   ///< jerk smoothing window [s]; 0 = 4·plan_accel/max_jerk
   double knot_dt_s = 0.05;           ///< knot spacing of the true spline [s]
   double check_step_m = 0.25;        ///< clearance / height checks every this far along the path [m]
   FlightLimits limits;
@@ -171,7 +171,7 @@ void describe(V& v, FlightConfig& c) {
           "auto: distance the planned route keeps beyond min_clearance_m (corner fillets cut in) [m]")
       .range(0.0, 50.0);
   v.field("smoothing_window_s", c.smoothing_window_s,
-          "jerk-limiting moving-average window [s]; 0 = 2 plan_accel / max_jerk").range(0.0, 60.0);
+          "jerk-limiting moving-average window [s]; 0 = 4 plan_accel / max_jerk").range(0.0, 60.0);
   v.field("knot_dt_s", c.knot_dt_s, "knot spacing of the true B-spline [s]").range(0.005, 1.0);
   v.field("check_step_m", c.check_step_m, "clearance/height checks every this far along the path [m]")
       .range(0.01, 10.0);
@@ -191,6 +191,8 @@ struct FlightEnvironment {
   /// Distance from p to the nearest obstacle surface if it is closer than
   /// `radius`, else `radius` [m].
   std::function<double(const Eigen::Vector3d& p, double radius)> clearance;
+  /// Auto route: places the loop must pass (e.g. canyon streets), map frame.
+  std::vector<Eigen::Vector2d> visit_points;
 };
 
 /// The route actually flown (before smoothing), for the summary and tests.
