@@ -28,8 +28,10 @@ int main(int argc, char** argv) {
   app.parse_complete_callback([&] { set_log_level(g.log_level); });
 
   cli::add_info_command(app);
-  cli::add_simulate_command(app);
   cli::add_model_command(app);
+#ifdef GEOREG_HAVE_SIMULATE
+  cli::add_simulate_command(app);
+#endif
 
   try {
     app.parse(argc, argv);
