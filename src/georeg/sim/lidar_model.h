@@ -27,7 +27,7 @@ struct LidarConfig {
   double range_noise_per_m = 0.0;      ///< additional σ per metre of range
   double dropout_probability = 0.01;   ///< random loss of a return
   double grazing_cos_min = 0.03;       ///< returns with |cos incidence| below this are lost
-  double dark_range_factor = 0.6;      ///< max range on a reflectivity-0 surface, as a fraction of max_range_m
+  double dark_range_factor = 0.5;      ///< r_max = max_range_m·(f + (1 − f)·√ρ) for reflectivity ρ: f is a black surface's share
   double label_confusion_rate = 0.05;  ///< chance that a point's label is replaced
   /// Confusion weights, row = true label, column = reported label (DESIGN.md §5
   /// order: unknown ground building vegetation person vehicle other); a

@@ -59,7 +59,7 @@ struct WorldConfig {
   double tree_height_min_m = 5.0;
   double tree_height_max_m = 22.0;
   double bush_density_per_ha = 40.0;  ///< low bushes per hectare of open ground
-  double people_per_ha = 6.0;         ///< people per hectare of sidewalks, squares and parks
+  double people_per_ha = 20.0;        ///< people per hectare of sidewalks, squares and parks
   double moving_people_share = 0.5;   ///< share of people that walk
   double person_speed_mps = 1.3;
   double parked_car_spacing_m = 9.0;  ///< mean spacing of parked cars along kerbs (0 = none) [m]
