@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include "georeg/common/error.h"
@@ -79,28 +79,31 @@ TEST(SrsName, ParsesTheSharedDataFiles) {
   const std::string dir = GEOREG_SHARED_DATA_DIR;
   struct FileCase {
     const char* file;
-    const char* pattern;
+    const char* key;
     int horizontal;
     int vertical;
   };
   const FileCase files[] = {
-      {"/citygml/LoD2_32_356_5655_1_NW.gml", "srsName=\"([^\"]+)\"", 25832, 7837},
-      {"/citygml/LoD2_32_324_5729_1_NW.gml", "srsName=\"([^\"]+)\"", 25832, 7837},
-      {"/citygml/berlin_open_data_sample_data.citygml", "srsName=\"([^\"]+)\"", 25833, 0},
-      {"/citygml/FZK-Haus-LoD2-KIT-IAI-KHH-B36-V1.gml", "srsName=\"([^\"]+)\"", 25832, 5783},
-      {"/cityjson/zurich_subset_lod2.json", "referenceSystem\"\\s*:\\s*\"([^\"]+)\"", 2056, 0},
+      {"/citygml/LoD2_32_356_5655_1_NW.gml", "srsName", 25832, 7837},
+      {"/citygml/LoD2_32_324_5729_1_NW.gml", "srsName", 25832, 7837},
+      {"/citygml/berlin_open_data_sample_data.citygml", "srsName", 25833, 0},
+      {"/citygml/FZK-Haus-LoD2-KIT-IAI-KHH-B36-V1.gml", "srsName", 25832, 5783},
+      {"/cityjson/zurich_subset_lod2.json", "referenceSystem", 2056, 0},
   };
   for (const auto& f : files) {
     SCOPED_TRACE(f.file);
     const std::string all = read_file(dir + f.file);
     ASSERT_FALSE(all.empty()) << "missing shared data file";
-    // The CRS is near the start of a CityGML file, near the end of a CityJSON one.
-    const std::size_t at = std::min(all.find("srsName"), all.find("referenceSystem"));
-    ASSERT_NE(at, std::string::npos);
-    const std::string text = all.substr(at, 300);
-    std::smatch m;
-    ASSERT_TRUE(std::regex_search(text, m, std::regex(f.pattern))) << "no CRS name in the file";
-    const SrsInfo s = parse_srs_name(m[1].str(), f.file);
+    // srsName="..." near the start of a CityGML file, "referenceSystem": "..."
+    // near the end of a CityJSON one: the first quoted string after the key.
+    const std::size_t at = all.find(f.key);
+    ASSERT_NE(at, std::string::npos) << "no CRS name in the file";
+    const std::size_t open = all.find('"', at + std::strlen(f.key) + 1);
+    ASSERT_NE(open, std::string::npos);
+    const std::size_t close = all.find('"', open + 1);
+    ASSERT_NE(close, std::string::npos);
+    const std::string name = all.substr(open + 1, close - open - 1);
+    const SrsInfo s = parse_srs_name(name, f.file);
     EXPECT_EQ(s.horizontal_epsg, f.horizontal);
     EXPECT_EQ(s.vertical_epsg, f.vertical);
   }
