@@ -152,6 +152,7 @@ TEST(CityGmlReader, OptionsKeepClosureDropUntypedOverrideCrs) {
   const CityModel lod1 = read_citygml_string(synthetic_building(), "synthetic.gml", o);
   EXPECT_TRUE(lod1.polygons.empty());
   EXPECT_GT(lod1.stats.notes.at("polygons_of_other_lod_skipped"), 0u);
+  EXPECT_EQ(lod1.stats.notes.at("units_without_lod_le_max"), 2u);  // the building and its part
 }
 
 TEST(CityGmlReader, ReadCityModelDispatchesOnExtensionAndContent) {

@@ -8,11 +8,18 @@
 #include <citygml/geometry.h>
 #include <citygml/linearring.h>
 #include <citygml/polygon.h>
+#include <xercesc/framework/MemBufInputSource.hpp>
 #include <xercesc/sax/SAXParseException.hpp>
+#include <xercesc/sax2/DefaultHandler.hpp>
+#include <xercesc/sax2/SAX2XMLReader.hpp>
+#include <xercesc/sax2/XMLReaderFactory.hpp>
+#include <xercesc/util/PlatformUtils.hpp>
 #include <xercesc/util/XMLString.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <regex>
@@ -36,7 +43,7 @@ using GT = citygml::Geometry::GeometryType;
 // parse (thousands per NRW tile) and a warning for every element it skips.
 // This logger counts them (ReadStats::log_messages_suppressed), keeps the
 // last error for error reports and forwards each at debug level only.
-class CountingLogger : public citygml::CityGMLLogger {
+class CountingLogger final : public citygml::CityGMLLogger {
  public:
   CountingLogger() : CityGMLLogger(LOGLEVEL::LL_WARNING) {}
   void log(LOGLEVEL level, const std::string& message, const char*, int) const override {
@@ -66,6 +73,39 @@ std::string transcode(const XMLCh* s) {
   std::string out = c ? c : "";
   xercesc::XMLString::release(&c);
   return out;
+}
+
+// Xerces' own well-formedness verdict, with the settings libcitygml uses
+// (SAX2, namespaces off, no validation), before libcitygml parses: libcitygml
+// 2.4.3 (built without NDEBUG) lets a SAXParseException escape without
+// deleting its parser, leaking it for every malformed file.
+class ThrowOnFatal final : public xercesc::DefaultHandler {
+ public:
+  void fatalError(const xercesc::SAXParseException& e) override { throw e; }
+};
+
+void check_with_xerces(const std::string& text, const std::string& name) {
+  static std::once_flag once;
+  std::call_once(once, [] { xercesc::XMLPlatformUtils::Initialize(); });  // reference-counted, as libcitygml does
+  std::unique_ptr<xercesc::SAX2XMLReader> parser(xercesc::XMLReaderFactory::createXMLReader());
+  parser->setFeature(xercesc::XMLUni::fgSAX2CoreNameSpaces, false);
+  parser->setFeature(xercesc::XMLUni::fgSAX2CoreValidation, false);
+  parser->setFeature(xercesc::XMLUni::fgXercesLoadExternalDTD, false);
+  parser->setFeature(xercesc::XMLUni::fgXercesDisableDefaultEntityResolution, true);
+  ThrowOnFatal handler;
+  parser->setContentHandler(&handler);
+  parser->setErrorHandler(&handler);
+  xercesc::MemBufInputSource source(reinterpret_cast<const XMLByte*>(text.data()), text.size(), "model", false);
+  try {
+    parser->parse(source);
+  } catch (const xercesc::SAXParseException& e) {
+    throw InputError(name,
+                     InputError::line(static_cast<std::size_t>(e.getLineNumber())) + ", column " +
+                         std::to_string(e.getColumnNumber()),
+                     "malformed XML: " + transcode(e.getMessage()));
+  } catch (const xercesc::XMLException& e) {
+    throw InputError(name, "", "XML parser failure: " + transcode(e.getMessage()));
+  }
 }
 
 bool is_building_unit(COT t) { return t == COT::COT_Building || t == COT::COT_BuildingPart; }
@@ -145,9 +185,10 @@ class Walker {
       ++model_.stats.buildings;
     else
       ++model_.stats.notes["building_parts"];
-    int lod = -1;
-    unit_lod(o, true, &lod);
-    if (lod < 0 && o.getGeometriesCount() + o.getChildCityObjectsCount() > 0) ++model_.stats.notes["units_without_lod_le_max"];
+    int lod = -1, any_lod = -1;
+    unit_lod(o, true, max_lod_, &lod);
+    unit_lod(o, true, std::numeric_limits<unsigned>::max(), &any_lod);
+    if (lod < 0 && any_lod >= 0) ++model_.stats.notes["units_without_lod_le_max"];  // e.g. LoD3 only
     children_then_own(o, o.getId(), lod, std::nullopt);
   }
 
@@ -171,14 +212,14 @@ class Walker {
   }
 
   // Highest LoD <= max_lod of the unit's geometries (excluding nested parts).
-  void unit_lod(const citygml::CityObject& o, bool top, int* lod) const {
+  void unit_lod(const citygml::CityObject& o, bool top, unsigned max_lod, int* lod) const {
     if (!top && (is_building_unit(o.getType()) || is_interior_or_opening(o.getType()))) return;
-    for (unsigned i = 0; i < o.getGeometriesCount(); ++i) geometry_lod(o.getGeometry(i), lod);
-    for (unsigned i = 0; i < o.getChildCityObjectsCount(); ++i) unit_lod(o.getChildCityObject(i), false, lod);
+    for (unsigned i = 0; i < o.getGeometriesCount(); ++i) geometry_lod(o.getGeometry(i), max_lod, lod);
+    for (unsigned i = 0; i < o.getChildCityObjectsCount(); ++i) unit_lod(o.getChildCityObject(i), false, max_lod, lod);
   }
-  void geometry_lod(const citygml::Geometry& g, int* lod) const {
-    if (g.getLOD() <= max_lod_ && g.getPolygonsCount() > 0) *lod = std::max(*lod, static_cast<int>(g.getLOD()));
-    for (unsigned i = 0; i < g.getGeometriesCount(); ++i) geometry_lod(g.getGeometry(i), lod);
+  void geometry_lod(const citygml::Geometry& g, unsigned max_lod, int* lod) const {
+    if (g.getLOD() <= max_lod && g.getPolygonsCount() > 0) *lod = std::max(*lod, static_cast<int>(g.getLOD()));
+    for (unsigned i = 0; i < g.getGeometriesCount(); ++i) geometry_lod(g.getGeometry(i), max_lod, lod);
   }
 
   void geometry(const citygml::Geometry& g, const std::string& building, int lod, std::optional<SurfaceType> type) {
@@ -245,6 +286,8 @@ CityModel read_citygml_string(const std::string& text, const std::string& name, 
                          info.citygml_version +
                          ") is not supported by libcitygml 2.4.3: expected CityGML 1.0 or 2.0 (convert the "
                          "file to CityGML 2.0 or CityJSON)");
+
+  check_with_xerces(text, name);
 
   citygml::ParserParams params;
   params.tesselate = false;    // we triangulate the rings ourselves (triangulate.h)
