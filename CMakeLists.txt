@@ -32,6 +32,11 @@ endif()
 if(GEOREG_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # GCC 12 reports false "may be used uninitialized" inside libstdc++ (std::regex, std::function)
+  # when the sanitizers change inlining; keep it a warning in this build only.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-error=maybe-uninitialized)
+  endif()
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -22,8 +22,9 @@
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <regex>
 #include <sstream>
+#include <string>
+#include <string_view>
 #include <unordered_set>
 
 #include "georeg/common/error.h"
@@ -265,9 +266,16 @@ class Walker {
 
 // "... at line 12, column 3 ..." in libcitygml messages.
 std::string where_of_message(const std::string& message) {
-  static const std::regex re("line ([0-9]+)");
-  std::smatch m;
-  return std::regex_search(message, m, re) ? InputError::line(std::stoul(m[1].str())) : std::string();
+  static constexpr std::string_view kKey = "line ";
+  for (std::size_t at = message.find(kKey); at != std::string::npos; at = message.find(kKey, at + 1)) {
+    std::size_t digits = at + kKey.size();
+    unsigned long value = 0;
+    std::size_t end = digits;
+    while (end < message.size() && message[end] >= '0' && message[end] <= '9')
+      value = value * 10 + static_cast<unsigned long>(message[end++] - '0');
+    if (end > digits) return InputError::line(value);
+  }
+  return std::string();
 }
 
 }  // namespace
