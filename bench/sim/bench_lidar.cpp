@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <ctime>
 #include <memory>
 #include <numbers>
 
@@ -53,6 +54,9 @@ void BM_SimulateScan(benchmark::State& state) {
   cfg.columns = static_cast<int>(state.range(0));
   double stamp = 0.0;
   std::size_t rays = 0, points = 0;
+  // Process CPU time of all threads: on a shared, overloaded machine wall time
+  // says little; rays per CPU-second x cores is the rate on an idle machine.
+  const std::clock_t cpu0 = std::clock();
   for (auto _ : state) {
     s.caster->set_time(stamp + 0.05);
     ScanStats st;
@@ -66,6 +70,8 @@ void BM_SimulateScan(benchmark::State& state) {
   state.counters["rays_per_s"] = benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsRate);
   state.counters["points_per_s"] = benchmark::Counter(static_cast<double>(points), benchmark::Counter::kIsRate);
   state.counters["points_per_scan"] = static_cast<double>(points) / static_cast<double>(state.iterations());
+  const double cpu_s = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  state.counters["rays_per_cpu_s"] = static_cast<double>(rays) / cpu_s;
 }
 BENCHMARK(BM_SimulateScan)->Arg(1024)->Arg(512)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 

@@ -187,6 +187,13 @@ TEST(Dem, XyzErrorsNameTheLine) {
   EXPECT_THROW(read_xyz_dem_string("1 2\n", "short.xyz"), InputError);
   EXPECT_THROW(read_xyz_dem_string("# only a comment\n\n", "empty.xyz"), InputError);
   EXPECT_THROW(read_xyz_dem_string("5 5 1\n5 5 2\n", "onepoint.xyz"), InputError);
+  try {
+    read_xyz_dem_string("0 0 1\n1 0 1e39\n", "overflow.xyz");  // beyond float
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "line 2");
+  }
+  EXPECT_THROW(read_xyz_dem_string("0 0 1\n1 0 1\n1e300 0 1\n", "far.xyz"), InputError);  // no int-sized grid
   DemConfig small;
   small.max_cells = 100;
   EXPECT_THROW(read_xyz_dem_string("0 0 1\n1 0 1\n0 1 1\n1000 1000 1\n", "huge.xyz", small), InputError);

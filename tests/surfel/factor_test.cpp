@@ -176,6 +176,19 @@ TEST(Reduction, GradientAndCostMatchNumericalDerivatives) {
     const RobustKernelConfig k{type, 1.0};
     const LinearSystem sys = linearize(scene.surfels(0), model.surfels(0), assoc, T0, k);
     EXPECT_EQ(sys.num_factors, assoc.size());
+    // Reference: Σ ω JᵀWJ, Σ ω JᵀWr from the per-factor linearisation.
+    Matrix6d H_ref = Matrix6d::Zero();
+    Vector6d b_ref = Vector6d::Zero();
+    for (const auto& a : assoc) {
+      const Surfel &s = scene.surfels(0)[a.scene], &m = model.surfels(0)[a.model];
+      SurfelFactor f = linearize_factor(T0, s.mean, s.cov_reg, m.mean, m.cov_reg);
+      f.W = a.W;
+      const double omega = a.weight * robust_weight(k, f.squared_mahalanobis());
+      H_ref += omega * f.J.transpose() * f.W * f.J;
+      b_ref += omega * f.J.transpose() * f.W * f.r;
+    }
+    EXPECT_LT((sys.H - H_ref).norm(), 1e-9 * H_ref.norm());
+    EXPECT_LT((sys.b - b_ref).norm(), 1e-9 * (1.0 + b_ref.norm()));
     EXPECT_NEAR(sys.cost, evaluate_cost(scene.surfels(0), model.surfels(0), assoc, T0, k), 1e-9 * sys.cost);
     // b = ∂cost/∂δ (the cost is ½ Σ w ρ(e²), with the IRLS weight ρ').
     const double h = 1e-6;

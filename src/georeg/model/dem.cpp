@@ -33,6 +33,10 @@ using GdalPtr = std::unique_ptr<GDALDataset, GdalCloser>;
 
 void check_cell_count(double cols, double rows, const DemConfig& config, const std::string& source,
                       const std::string& what) {
+  constexpr double kMaxDim = static_cast<double>(std::numeric_limits<int>::max());
+  if (!(cols >= 1.0 && rows >= 1.0 && cols <= kMaxDim && rows <= kMaxDim))
+    throw InputError(source, "", what + " would have an unusable size (" + std::to_string(cols) + " x " +
+                                     std::to_string(rows) + " cells)");
   if (cols * rows > config.max_cells)
     throw InputError(source, "",
                      what + " would have " + std::to_string(static_cast<long long>(cols)) + " x " +
@@ -85,9 +89,11 @@ double infer_spacing(std::vector<double> values) {
   constexpr double kSame = 1e-6;  // values closer than this [m] are one grid line
   std::map<long long, std::size_t> histogram;  // spacing in µm → count
   double prev = values.front();
+  constexpr double kMaxMicro = 9.0e18;  // spacings beyond this do not fit the µm histogram key
   for (std::size_t i = 1; i < values.size(); ++i) {
-    if (values[i] - prev > kSame) {
-      histogram[std::llround((values[i] - prev) * 1e6)]++;
+    const double d = values[i] - prev;
+    if (d > kSame) {
+      if (d * 1e6 < kMaxMicro) histogram[std::llround(d * 1e6)]++;
       prev = values[i];
     }
   }
@@ -262,6 +268,8 @@ Dem read_xyz_dem_string(const std::string& text, const std::string& name, const 
     xs.push_back(v[0]);
     ys.push_back(v[1]);
     const bool nodata = !std::isfinite(v[2]) || v[2] == config.xyz_nodata;
+    if (!nodata && std::abs(v[2]) > std::numeric_limits<float>::max())
+      throw InputError(name, InputError::line(line_no), "height " + std::to_string(v[2]) + " is out of range");
     zs.push_back(nodata ? kNaN : static_cast<float>(v[2]));
     line_of.push_back(static_cast<std::uint32_t>(line_no));
   }

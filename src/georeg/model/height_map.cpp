@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdio>
 #include <stdexcept>
 
 #include "georeg/common/error.h"
@@ -55,12 +56,16 @@ HeightMap HeightMap::covering(double x_min, double y_min, double x_max, double y
   const double x0 = std::floor(x_min / cell_m) * cell_m, y0 = std::floor(y_min / cell_m) * cell_m;
   const double nx = std::max(1.0, std::ceil((x_max - x0) / cell_m));
   const double ny = std::max(1.0, std::ceil((y_max - y0) / cell_m));
-  if (!(nx * ny <= max_cells))
-    throw InputError("height map", "",
-                     "the model spans " + std::to_string((x_max - x_min) / 1000.0) + " x " +
-                         std::to_string((y_max - y_min) / 1000.0) + " km: " + std::to_string(nx * ny) +
-                         " cells of " + std::to_string(cell_m) + " m exceed height_map.max_cells; inputs far apart "
-                         "(mixed CRSs or units?) or raise height_map.cell_m");
+  if (!(nx * ny <= max_cells)) {
+    // The smallest multiple of the cell size that fits, as a suggestion.
+    const double fit = std::ceil(std::sqrt((x_max - x_min) * (y_max - y_min) / max_cells) / cell_m) * cell_m;
+    char msg[512];
+    std::snprintf(msg, sizeof msg,
+                  "the model spans %.2f x %.2f km: %.3g cells of %g m exceed height_map.max_cells = %.3g; inputs far "
+                  "apart (mixed CRSs or units?), or use coarser cells, e.g. --set height_map.cell_m=%g",
+                  (x_max - x_min) / 1000.0, (y_max - y_min) / 1000.0, nx * ny, cell_m, max_cells, fit);
+    throw InputError("height map", "", msg);
+  }
   return HeightMap(x0, y0, cell_m, static_cast<int>(nx), static_cast<int>(ny));
 }
 

@@ -109,9 +109,20 @@ sensors::PointCloud simulate_scan(const RayCaster& caster, const OusterBeams& be
   for (int j = 0; j < W; ++j) T_map_lidar[static_cast<std::size_t>(j)] = pose_fn(stamp + j * dt_col) * T_out_lidar;
 
   const std::size_t N = static_cast<std::size_t>(W) * static_cast<std::size_t>(R);
-  std::vector<Eigen::Vector3f> xyz(N);
-  std::vector<float> inten(N);
-  std::vector<std::uint8_t> label(N), truth(N), status(N), confused(N, 0);
+  // Scratch per calling thread, reused across scans (no page faults per scan).
+  // Only entries with status kReturn are read back, and status is written for every ray.
+  // (The TBB workers must use the caller's buffers: thread_local names inside
+  // the lambda would refer to the worker's own, so bind references here.)
+  thread_local std::vector<Eigen::Vector3f> tl_xyz;
+  thread_local std::vector<float> tl_inten;
+  thread_local std::vector<std::uint8_t> tl_label, tl_truth, tl_status, tl_confused;
+  std::vector<Eigen::Vector3f>& xyz = tl_xyz;
+  std::vector<float>& inten = tl_inten;
+  std::vector<std::uint8_t>&label = tl_label, &truth = tl_truth, &status = tl_status, &confused = tl_confused;
+  for (auto* v : {&label, &truth, &status, &confused}) v->resize(N);
+  xyz.resize(N);
+  inten.resize(N);
+
 
   const double max_r = config.max_range_m;
   const double f_dark = config.dark_range_factor;
@@ -133,21 +144,19 @@ sensors::PointCloud simulate_scan(const RayCaster& caster, const OusterBeams& be
       }
       caster.cast(org.data(), dir.data(), static_cast<std::size_t>(R), static_cast<float>(max_r), hits.data());
 
-      SplitMix rng(substream(seed, static_cast<std::uint64_t>(j)));
       const Eigen::Vector3d o_lidar = Rz * Eigen::Vector3d(n_m, 0.0, 0.0);
+      const std::uint64_t column_seed = substream(seed, static_cast<std::uint64_t>(j));
       for (int i = 0; i < R; ++i) {
         const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(R) + static_cast<std::size_t>(i);
-        // A fixed number of draws per ray keeps every ray's noise independent of the others' fate.
-        const double u_drop = rng.uniform();
-        const double g_range = rng.normal();
-        const double u_conf = rng.uniform();
-        const double u_label = rng.uniform();
-        const double g_int = rng.normal();
         const RayCaster::Hit& h = hits[static_cast<std::size_t>(i)];
         if (!h.hit) {
           status[k] = kNoHit;
           continue;
         }
+        // Every ray owns its random stream (seed, column, ring): its noise does
+        // not depend on the other rays, the thread count or the order of work.
+        SplitMix rng(substream(column_seed, static_cast<std::uint64_t>(i)));
+        const double u_drop = rng.uniform();
         const int true_l = static_cast<int>(h.label);
         const double rho = config.label_reflectivity[static_cast<std::size_t>(true_l)];
         const double r_true = h.range + n_m;  // Ouster range includes the beam-origin offset
@@ -165,18 +174,21 @@ sensors::PointCloud simulate_scan(const RayCaster& caster, const OusterBeams& be
           continue;
         }
         const double sigma = config.range_noise_sigma_m + config.range_noise_per_m * r_true;
+        const double g_range = rng.normal(), g_int = rng.normal();  // one Box-Muller pair
         const double r_meas = r_true + sigma * g_range;
         if (r_meas < config.min_range_m || r_meas <= n_m) {
           status[k] = kBelowMin;
           continue;
         }
         status[k] = kReturn;
+        confused[k] = 0;
         const Eigen::Vector3d d_lidar = Rz * base_dir[static_cast<std::size_t>(i)];
         const Eigen::Vector3d p_lidar = o_lidar + (r_meas - n_m) * d_lidar;
         xyz[k] = (T_out_lidar * p_lidar).cast<float>();
         truth[k] = static_cast<std::uint8_t>(true_l);
         int out_l = true_l;
-        if (u_conf < p_conf) {
+        if (rng.uniform() < p_conf) {
+          const double u_label = rng.uniform();
           // A segmentation network's mistake: a plausible wrong label from the row of the true one.
           const double* row = &config.confusion_weights[static_cast<std::size_t>(true_l * sensors::kNumLabels)];
           double total = 0.0;

@@ -15,7 +15,7 @@
 namespace georeg::sim {
 namespace {
 
-constexpr int kPacket = 16;  // rtcIntersect16
+constexpr std::size_t kStream = 256;  // rays per rtcIntersect1M call
 
 void embree_error(void* /*user*/, RTCError code, const char* str) {
   spdlog::error("embree error {}: {}", static_cast<int>(code), str ? str : "");
@@ -227,42 +227,42 @@ void RayCaster::cast(const Eigen::Vector3f* origins, const Eigen::Vector3f* dirs
   const Impl& I = *impl_;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  alignas(64) RTCRayHit16 rh;
-  alignas(64) int valid[kPacket];
-  for (std::size_t base = 0; base < n; base += kPacket) {
-    const std::size_t m = std::min<std::size_t>(kPacket, n - base);
-    for (int k = 0; k < kPacket; ++k) {
-      const std::size_t i = base + static_cast<std::size_t>(k);
-      const bool on = static_cast<std::size_t>(k) < m;
-      valid[k] = on ? -1 : 0;
-      const Eigen::Vector3f o = on ? origins[i] : Eigen::Vector3f::Zero();
-      const Eigen::Vector3f d = on ? dirs[i] : Eigen::Vector3f::UnitZ();
-      rh.ray.org_x[k] = o.x();
-      rh.ray.org_y[k] = o.y();
-      rh.ray.org_z[k] = o.z();
-      rh.ray.dir_x[k] = d.x();
-      rh.ray.dir_y[k] = d.y();
-      rh.ray.dir_z[k] = d.z();
-      rh.ray.tnear[k] = 0.0f;
-      rh.ray.tfar[k] = max_range;
-      rh.ray.time[k] = 0.0f;
-      rh.ray.mask[k] = 0xffffffffu;
-      rh.ray.id[k] = static_cast<unsigned>(k);
-      rh.ray.flags[k] = 0;
-      rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-      rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+  // A LiDAR column fans out over 90° with alternating beam azimuth offsets:
+  // measured on the campus scene, the incoherent stream beats 16-wide packets
+  // by ~1.6x (bench_sim, BENCHMARKS.md).
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  RTCRayHit rh[kStream];
+  for (std::size_t base = 0; base < n; base += kStream) {
+    const std::size_t m = std::min<std::size_t>(kStream, n - base);
+    for (std::size_t k = 0; k < m; ++k) {
+      const Eigen::Vector3f& o = origins[base + k];
+      const Eigen::Vector3f& d = dirs[base + k];
+      RTCRayHit& r = rh[k];
+      r.ray.org_x = o.x();
+      r.ray.org_y = o.y();
+      r.ray.org_z = o.z();
+      r.ray.dir_x = d.x();
+      r.ray.dir_y = d.y();
+      r.ray.dir_z = d.z();
+      r.ray.tnear = 0.0f;
+      r.ray.tfar = max_range;
+      r.ray.time = 0.0f;
+      r.ray.mask = 0xffffffffu;
+      r.ray.id = static_cast<unsigned>(k);
+      r.ray.flags = 0;
+      r.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      r.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
     }
-    rtcIntersect16(valid, I.top, &ctx, &rh);
+    rtcIntersect1M(I.top, &ctx, rh, static_cast<unsigned>(m), sizeof(RTCRayHit));
     for (std::size_t k = 0; k < m; ++k) {
       Hit& h = out[base + k];
       h = Hit{};
-      if (rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;
+      const RTCRayHit& r = rh[k];
+      if (r.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
       h.hit = true;
-      h.range = rh.ray.tfar[k];
+      h.range = r.ray.tfar;
       const Eigen::Vector3f& d = dirs[base + k];
-      I.decode(rh.hit.instID[0][k], rh.hit.geomID[k], rh.hit.primID[k], rh.hit.Ng_x[k], rh.hit.Ng_y[k],
-               rh.hit.Ng_z[k], d.x(), d.y(), d.z(), &h);
+      I.decode(r.hit.instID[0], r.hit.geomID, r.hit.primID, r.hit.Ng_x, r.hit.Ng_y, r.hit.Ng_z, d.x(), d.y(), d.z(), &h);
     }
   }
 }

@@ -36,7 +36,7 @@ class RayCaster {
   double time() const;
 
   /// Casts n rays (map frame; dirs must be unit length) up to max_range.
-  /// Batched with rtcIntersect16; thread-safe (const) once constructed.
+  /// Batched (rtcIntersect1M streams of up to 256 rays); thread-safe (const) once constructed.
   void cast(const Eigen::Vector3f* origins, const Eigen::Vector3f* dirs, std::size_t n, float max_range,
             Hit* out) const;
   Hit cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, float max_range) const;

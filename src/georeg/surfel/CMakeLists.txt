@@ -8,4 +8,4 @@ georeg_module(surfel
     optimizer.cpp
     result.cpp
     registration.cpp
-  PUBLIC_DEPS georeg::common TBB::tbb)
+  PUBLIC_DEPS georeg::common georeg::geometry TBB::tbb)

@@ -9,25 +9,39 @@
 namespace georeg::surfel {
 namespace {
 constexpr std::size_t kGrain = 1024;
+Eigen::Matrix3d hat(const Eigen::Vector3d& w) {
+  Eigen::Matrix3d m;
+  m << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
+  return m;
 }
+}  // namespace
 
 LinearSystem linearize(const std::vector<Surfel>& scene, const std::vector<Surfel>& model,
                        const std::vector<Association>& assoc, const Eigen::Isometry3d& T,
                        const RobustKernelConfig& kernel) {
-  return tbb::parallel_deterministic_reduce(
+  LinearSystem sys = tbb::parallel_deterministic_reduce(
       tbb::blocked_range<std::size_t>(0, assoc.size(), kGrain), LinearSystem{},
       [&](const tbb::blocked_range<std::size_t>& range, LinearSystem acc) {
+        // J = R [I, −[μ_s]×] (factor.h), so with W' = Rᵀ W R and g = Rᵀ W r:
+        //   JᵀWJ = AᵀW'A and JᵀWr = Aᵀg with A = [I, −[μ]×].
+        // The upper triangle of H is accumulated blockwise, mirrored at the end.
+        const Eigen::Matrix3d R = T.linear();
         for (std::size_t k = range.begin(); k != range.end(); ++k) {
           const Association& a = assoc[k];
-          const Eigen::Vector3d& mu_s = scene[a.scene].mean;
-          const Eigen::Vector3d r = surfel_residual(T, mu_s, model[a.model].mean);
-          const Matrix36d J = surfel_jacobian(T, mu_s);
+          const Eigen::Vector3d& mu = scene[a.scene].mean;
+          const Eigen::Vector3d r = surfel_residual(T, mu, model[a.model].mean);
           const Eigen::Vector3d Wr = a.W * r;
           const double e2 = r.dot(Wr);
           const double omega = a.weight * robust_weight(kernel, e2);
-          const Matrix36d WJ = a.W * J;
-          acc.H.noalias() += omega * J.transpose() * WJ;
-          acc.b.noalias() += omega * J.transpose() * Wr;
+          const Eigen::Matrix3d Wp = omega * (R.transpose() * a.W * R);
+          const Eigen::Vector3d g = omega * (R.transpose() * Wr);
+          const Eigen::Matrix3d M = hat(mu);
+          const Eigen::Matrix3d WpM = Wp * M;
+          acc.H.topLeftCorner<3, 3>() += Wp;
+          acc.H.topRightCorner<3, 3>() -= WpM;
+          acc.H.bottomRightCorner<3, 3>().noalias() += M.transpose() * WpM;
+          acc.b.head<3>() += g;
+          acc.b.tail<3>().noalias() += M * g;  // (−[μ]×)ᵀ g = [μ]× g
           acc.cost += 0.5 * a.weight * robust_rho(kernel, e2);
           ++acc.num_factors;
         }
@@ -40,6 +54,8 @@ LinearSystem linearize(const std::vector<Surfel>& scene, const std::vector<Surfe
         x.num_factors += y.num_factors;
         return x;
       });
+  sys.H.bottomLeftCorner<3, 3>() = sys.H.topRightCorner<3, 3>().transpose();
+  return sys;
 }
 
 double evaluate_cost(const std::vector<Surfel>& scene, const std::vector<Surfel>& model,

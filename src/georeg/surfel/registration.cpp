@@ -50,9 +50,11 @@ RegistrationResult run(const SurfelMap& model, const std::vector<LevelPair>& pai
   RegistrationResult res;
   res.T_model_scene = T_init;
   const auto min_assoc = static_cast<std::size_t>(std::max(cfg.min_associations, 1));
+  LevelOptimization finest;  // of the finest level that was not skipped
+  std::size_t finest_pair = 0;
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     const auto& scene = scene_of(pairs[i].scene);
-    const LevelOptimization lo = optimize_level(scene, model, pairs[i].model, res.T_model_scene,
+    LevelOptimization lo = optimize_level(scene, model, pairs[i].model, res.T_model_scene,
                                                 cfg.association, cfg.kernel, cfg.lm, min_assoc);
     LevelResult lr;
     lr.cell_size_m = pairs[i].cell;
@@ -67,16 +69,21 @@ RegistrationResult run(const SurfelMap& model, const std::vector<LevelPair>& pai
     if (!lr.skipped) {  // the finest level used defines the result
       res.T_model_scene = lo.T_model_scene;
       res.converged = lo.converged;
-      res.information =
-          cfg.geometric_information
-              ? geometric_information(scene, model.surfels(pairs[i].model), lo.final_associations,
-                                      lo.T_model_scene, cfg.kernel, cfg.information_normal_ratio,
-                                      cfg.information_max_normal_angle_deg * kDegToRad,
-                                      scene_has_shape)
-              : lo.H;
       res.final_cost = lo.cost;
       res.num_associations = lo.associations;
+      finest = std::move(lo);
+      finest_pair = i;
     }
+  }
+  if (finest.iterations > 0) {
+    const LevelPair& p = pairs[finest_pair];
+    res.information =
+        cfg.geometric_information
+            ? geometric_information(scene_of(p.scene), model.surfels(p.model),
+                                    finest.final_associations, finest.T_model_scene, cfg.kernel,
+                                    cfg.information_normal_ratio,
+                                    cfg.information_max_normal_angle_deg * kDegToRad, scene_has_shape)
+            : finest.H;
   }
   return res;
 }

@@ -4,6 +4,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -66,38 +67,88 @@ struct SurfelMap::Level {
   // Surfels (index = order of becoming valid).
   std::vector<Surfel> surfels;
   std::vector<std::uint32_t> cell_of_surfel;
-  // Compact open-addressing hash of the valid surfels only (one cache line
-  // per probe in the association's neighbour lookups): key → surfel index.
+  // Neighbour index of the valid surfels: the grid is tiled into blocks of
+  // 4×4×4 cells; an open-addressing hash maps a block to a dense array of 64
+  // surfel indices (−1 = none). A 3×3×3 query touches ≤ 8 blocks (≈ 3.4 on
+  // average) instead of 27 scattered hash slots.
+  static constexpr int kBlockShift = 2, kBlockEdge = 1 << kBlockShift, kBlockMask = kBlockEdge - 1;
+  using Block = std::array<std::int32_t, kBlockEdge * kBlockEdge * kBlockEdge>;
   struct Slot {
     std::uint64_t key = kEmpty;
-    std::uint32_t surfel = 0;
+    std::uint32_t block = 0;
   };
-  std::vector<Slot> shash = std::vector<Slot>(16);
+  std::vector<Slot> bhash = std::vector<Slot>(16);
+  std::vector<Block> blocks;
 
-  void shash_insert(std::uint64_t key, std::uint32_t si) {
-    if (2 * (surfels.size() + 1) > shash.size()) {
-      std::vector<Slot> old(2 * shash.size());
-      old.swap(shash);
-      for (const Slot& s : old)
-        if (s.key != kEmpty) shash_place(s);
-    }
-    shash_place({key, si});
+  static CellIndex block_of(const CellIndex& c) {
+    return {c.x >> kBlockShift, c.y >> kBlockShift, c.z >> kBlockShift};  // floor division
   }
-  void shash_place(const Slot& s) {
-    const std::uint64_t m = shash.size() - 1;
-    std::uint64_t h = mix(s.key) & m;
-    while (shash[h].key != kEmpty) h = (h + 1) & m;
-    shash[h] = s;
+  static int local_index(const CellIndex& c) {
+    return ((c.x & kBlockMask) * kBlockEdge + (c.y & kBlockMask)) * kBlockEdge + (c.z & kBlockMask);
   }
-  std::int64_t shash_find(std::uint64_t key) const {
-    const std::uint64_t m = shash.size() - 1;
-    std::uint64_t h = mix(key) & m;
+  std::int64_t block_find(std::uint64_t bkey) const {
+    const std::uint64_t m = bhash.size() - 1;
+    std::uint64_t h = mix(bkey) & m;
     while (true) {
-      const Slot& s = shash[h];
-      if (s.key == key) return s.surfel;
+      const Slot& s = bhash[h];
+      if (s.key == bkey) return s.block;
       if (s.key == kEmpty) return -1;
       h = (h + 1) & m;
     }
+  }
+  void block_place(const Slot& s) {
+    const std::uint64_t m = bhash.size() - 1;
+    std::uint64_t h = mix(s.key) & m;
+    while (bhash[h].key != kEmpty) h = (h + 1) & m;
+    bhash[h] = s;
+  }
+  void index_insert(std::uint64_t key, std::uint32_t si) {
+    const CellIndex c = unpack(key);
+    const std::uint64_t bkey = pack(block_of(c));
+    std::int64_t b = block_find(bkey);
+    if (b < 0) {
+      if (2 * (blocks.size() + 1) > bhash.size()) {
+        std::vector<Slot> old(2 * bhash.size());
+        old.swap(bhash);
+        for (const Slot& s : old)
+          if (s.key != kEmpty) block_place(s);
+      }
+      b = static_cast<std::int64_t>(blocks.size());
+      Block fresh;
+      fresh.fill(-1);
+      blocks.push_back(fresh);
+      block_place({bkey, static_cast<std::uint32_t>(b)});
+    }
+    blocks[static_cast<std::size_t>(b)][static_cast<std::size_t>(local_index(c))] =
+        static_cast<std::int32_t>(si);
+  }
+  std::int64_t index_find(const CellIndex& c) const {
+    if (!in_range(c)) return -1;
+    const std::int64_t b = block_find(pack(block_of(c)));
+    return b < 0 ? -1 : blocks[static_cast<std::size_t>(b)][static_cast<std::size_t>(local_index(c))];
+  }
+  // Valid surfels of the cells lo..hi (inclusive, per axis at most 2 blocks).
+  std::size_t query_box(const CellIndex& lo, const CellIndex& hi, std::uint32_t* out) const {
+    if (!in_range(lo) || !in_range(hi)) return 0;
+    const CellIndex blo = block_of(lo), bhi = block_of(hi);
+    std::size_t n = 0;
+    for (std::int32_t bx = blo.x; bx <= bhi.x; ++bx)
+      for (std::int32_t by = blo.y; by <= bhi.y; ++by)
+        for (std::int32_t bz = blo.z; bz <= bhi.z; ++bz) {
+          const std::int64_t b = block_find(pack(CellIndex{bx, by, bz}));
+          if (b < 0) continue;
+          const Block& blk = blocks[static_cast<std::size_t>(b)];
+          const std::int32_t x0 = std::max(lo.x, bx << kBlockShift), x1 = std::min(hi.x, (bx << kBlockShift) + kBlockMask);
+          const std::int32_t y0 = std::max(lo.y, by << kBlockShift), y1 = std::min(hi.y, (by << kBlockShift) + kBlockMask);
+          const std::int32_t z0 = std::max(lo.z, bz << kBlockShift), z1 = std::min(hi.z, (bz << kBlockShift) + kBlockMask);
+          for (std::int32_t x = x0; x <= x1; ++x)
+            for (std::int32_t y = y0; y <= y1; ++y)
+              for (std::int32_t z = z0; z <= z1; ++z) {
+                const std::int32_t si = blk[static_cast<std::size_t>(local_index({x, y, z}))];
+                if (si >= 0) out[n++] = static_cast<std::uint32_t>(si);
+              }
+        }
+    return n;
   }
 
   explicit Level(double c = 1.0) : cell(c), inv_cell(1.0 / c) { rehash(64); }
@@ -140,10 +191,15 @@ struct SurfelMap::Level {
     return idx;
   }
 
+  // Coordinates beyond the grid (or NaN) map to an out-of-range index, never
+  // to an overflowing cast.
+  static std::int32_t to_index(double v) {
+    constexpr double kFar = static_cast<double>(std::int64_t{1} << 30);
+    if (!(std::abs(v) < kFar)) return static_cast<std::int32_t>(kFar);
+    return static_cast<std::int32_t>(std::floor(v));
+  }
   CellIndex cell_of(const Eigen::Vector3d& p) const {
-    return {static_cast<std::int32_t>(std::floor(p.x() * inv_cell)),
-            static_cast<std::int32_t>(std::floor(p.y() * inv_cell)),
-            static_cast<std::int32_t>(std::floor(p.z() * inv_cell))};
+    return {to_index(p.x() * inv_cell), to_index(p.y() * inv_cell), to_index(p.z() * inv_cell)};
   }
 
   // p must be finite and inside the grid range (checked by the caller).
@@ -197,7 +253,7 @@ struct SurfelMap::Level {
       if (acc[ci].n < min_n) continue;
       if (surfel_of_cell[ci] < 0) {
         const auto si = static_cast<std::uint32_t>(surfels.size());
-        shash_insert(cell_key[ci], si);
+        index_insert(cell_key[ci], si);
         surfel_of_cell[ci] = static_cast<std::int32_t>(si);
         surfels.emplace_back();
         cell_of_surfel.push_back(ci);
@@ -219,7 +275,8 @@ struct SurfelMap::Level {
            acc.capacity() * sizeof(Accum) + cell_key.capacity() * sizeof(std::uint64_t) +
            surfel_of_cell.capacity() * sizeof(std::int32_t) +
            dirty_cells.capacity() * sizeof(std::uint32_t) + surfels.capacity() * sizeof(Surfel) +
-           cell_of_surfel.capacity() * sizeof(std::uint32_t) + shash.capacity() * sizeof(Slot);
+           cell_of_surfel.capacity() * sizeof(std::uint32_t) + bhash.capacity() * sizeof(Slot) +
+           blocks.capacity() * sizeof(Block);
   }
 };
 
@@ -351,34 +408,18 @@ CellIndex SurfelMap::cell_of(std::size_t level, const Eigen::Vector3d& p) const 
   return levels_[level].cell_of(p);
 }
 std::int64_t SurfelMap::find(std::size_t level, const CellIndex& c) const {
-  if (!in_range(c)) return -1;
-  return levels_[level].shash_find(pack(c));
+  return levels_[level].index_find(c);
 }
 std::size_t SurfelMap::neighbours(std::size_t level, const Eigen::Vector3d& p, Neighbourhood nb,
                                   std::uint32_t* out) const {
   const Level& l = levels_[level];
-  const CellIndex c = l.cell_of(p);
-  std::size_t n = 0;
-  auto probe = [&](std::int32_t x, std::int32_t y, std::int32_t z) {
-    const CellIndex q{x, y, z};
-    if (!in_range(q)) return;
-    const std::int64_t i = l.shash_find(pack(q));
-    if (i >= 0) out[n++] = static_cast<std::uint32_t>(i);
-  };
   if (nb == Neighbourhood::kCells27) {
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) probe(c.x + dx, c.y + dy, c.z + dz);
-  } else {
-    // Lower corner of the 2×2×2 block of cells whose centres surround p.
-    const std::int32_t bx = static_cast<std::int32_t>(std::floor(p.x() * l.inv_cell - 0.5));
-    const std::int32_t by = static_cast<std::int32_t>(std::floor(p.y() * l.inv_cell - 0.5));
-    const std::int32_t bz = static_cast<std::int32_t>(std::floor(p.z() * l.inv_cell - 0.5));
-    for (int dx = 0; dx <= 1; ++dx)
-      for (int dy = 0; dy <= 1; ++dy)
-        for (int dz = 0; dz <= 1; ++dz) probe(bx + dx, by + dy, bz + dz);
+    const CellIndex c = l.cell_of(p);
+    return l.query_box({c.x - 1, c.y - 1, c.z - 1}, {c.x + 1, c.y + 1, c.z + 1}, out);
   }
-  return n;
+  // Lower corner of the 2×2×2 block of cells whose centres surround p.
+  const CellIndex b = l.cell_of(p - Eigen::Vector3d::Constant(0.5 * l.cell));
+  return l.query_box(b, {b.x + 1, b.y + 1, b.z + 1}, out);
 }
 std::size_t SurfelMap::neighbours(std::size_t level, const Eigen::Vector3d& p,
                                   std::vector<std::uint32_t>& out) const {
@@ -556,7 +597,7 @@ SurfelMap SurfelMap::deserialize(std::istream& in, const std::string& source) {
       const bool count_ok = l.acc[ci].dirty ? s.count <= l.acc[ci].n : s.count == l.acc[ci].n;
       if (!count_ok || s.count < static_cast<std::uint32_t>(cfg.min_points))
         r.fail("surfel point count inconsistent with its cell", at_s);
-      l.shash_insert(l.cell_key[ci], static_cast<std::uint32_t>(l.surfels.size()));
+      l.index_insert(l.cell_key[ci], static_cast<std::uint32_t>(l.surfels.size()));
       l.surfel_of_cell[ci] = static_cast<std::int32_t>(l.surfels.size());
       l.surfels.push_back(s);
       l.cell_of_surfel.push_back(ci);

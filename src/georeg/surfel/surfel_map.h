@@ -114,8 +114,8 @@ class SurfelMap {
   /// Index into surfels(level) of the surfel of cell `c`, or −1 (no cell / not enough points).
   std::int64_t find(std::size_t level, const CellIndex& c) const;
   /// Indices into surfels(level) of the valid surfels in the cell containing p
-  /// and its 26 neighbours (appended to `out`, which is cleared first).
-  /// Order: deterministic (x-major over the 3×3×3 block). Returns out.size().
+  /// and its 26 neighbours (`out` is overwritten). Order: deterministic (by
+  /// 4×4×4-cell index block, then x, y, z). Returns out.size().
   std::size_t neighbours(std::size_t level, const Eigen::Vector3d& p,
                          std::vector<std::uint32_t>& out) const;
   /// Allocation-free variant: writes at most kMaxNeighbours indices of the
