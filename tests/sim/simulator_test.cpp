@@ -165,44 +165,60 @@ TEST(Simulator, GnssIsLatLonWithEllipsoidalHeightsOfTheMeasuredPosition) {
   }
 }
 
-// DISABLED: on the 60 s ci flight nearly every epoch is above the multipath
-// onset and the 8 s lag of the offset hides the instantaneous correlation
-// (least-blocked quarter 5.4 m vs most-blocked 3.6 m): the end-to-end check
-// is not yet demonstrated (the model itself: GnssModel.MultipathGrows...).
-TEST(Simulator, DISABLED_MultipathIsLargerWhereTheTrueWorldBlocksTheSky) {
+// The multipath offset follows the blocked sky with the receiver's time
+// constant (gnss.multipath_tau_s): the epochs are ranked by the sky fraction
+// low-passed with that constant (what the antenna has "seen" lately), and the
+// most blocked quarter of the same flight must show clearly larger multipath
+// than the least blocked one. Ranked by the instantaneous fraction instead, the
+// 8 s lag on a 60 s flight hides the relation (5.4 vs 3.6 m in an earlier run).
+TEST(Simulator, MultipathIsLargerWhereTheTrueWorldBlocksTheSky) {
   ScenarioConfig s = scenario_preset("ci");
   s.write_scans = false;
   s.visit_canyon_streets = true;
-  s.flight.height_agl_m = 7.0;
-  s.flight.height_variation_m = 1.0;
+  // At roof level of the ci city (4-40 m buildings): open sky above the low
+  // blocks, blocked sky between the tall ones and in the canyon street. (At
+  // 7-12 m nearly every epoch is beyond multipath_full_fraction: no contrast.)
+  s.flight.height_agl_m = 25.0;
+  s.flight.height_variation_m = 5.0;
   s.flight.duration_s = 60.0;
   s.gnss.outlier_share = 0.0;
   SimulateOptions opt;
   opt.out_dir = out_dir("canyon");
   opt.quiet = true;
   const SimulationSummary sum = simulate(s, opt);
-  // Epochs of the same flight sorted by how much sky the true world blocks:
-  // the most blocked quarter has clearly larger multipath than the least blocked.
   std::ifstream f(fs::path(opt.out_dir) / "truth/gnss_truth.csv");
   std::string line;
   std::getline(f, line);
-  std::vector<std::pair<double, double>> sky_mp;  // blocked fraction, |multipath| horizontal
+  std::vector<std::pair<double, double>> sky_mp;  // low-passed blocked fraction, |multipath| horizontal
+  double f_lp = -1.0, t_prev = 0.0;
   while (std::getline(f, line)) {
     std::stringstream ss(line);
     std::vector<double> v;
     std::string cell;
     while (std::getline(ss, cell, ',')) v.push_back(std::stod(cell));
-    sky_mp.emplace_back(v[19], std::hypot(v[10], v[11]));
+    const double t = v[0], f_now = v[19];
+    if (f_lp < 0.0) {
+      f_lp = f_now;
+    } else {
+      const double alpha = 1.0 - std::exp(-(t - t_prev) / s.gnss.multipath_tau_s);
+      f_lp += alpha * (f_now - f_lp);
+    }
+    t_prev = t;
+    sky_mp.emplace_back(f_lp, std::hypot(v[10], v[11]));
   }
   ASSERT_GT(sky_mp.size(), 200u);
   std::sort(sky_mp.begin(), sky_mp.end());
   const std::size_t q = sky_mp.size() / 4;
-  double low = 0.0, high = 0.0;
+  double low = 0.0, high = 0.0, f_low = 0.0, f_high = 0.0;
   for (std::size_t i = 0; i < q; ++i) {
     low += sky_mp[i].second / q;
     high += sky_mp[sky_mp.size() - 1 - i].second / q;
+    f_low += sky_mp[i].first / q;
+    f_high += sky_mp[sky_mp.size() - 1 - i].first / q;
   }
-  ASSERT_GT(sky_mp.back().first, sky_mp.front().first + 0.1) << "the flight saw no variation of the sky";
+  std::printf("[figures] multipath: least blocked quarter (sky %.2f) %.2f m, most blocked (sky %.2f) %.2f m\n", f_low,
+              low, f_high, high);
+  ASSERT_GT(f_high, f_low + 0.1) << "the flight saw no variation of the sky";
   EXPECT_GT(high, 1.5 * low + 0.3);
   EXPECT_LE(sum.gnss_max_multipath_m, s.gnss.multipath_max_m * (1.0 + 4.0 * s.gnss.multipath_variation));
 }

@@ -207,3 +207,29 @@ TEST(TrajectoryGenerator, SampledTruthIsAtTheRequestedRate) {
 
 }  // namespace
 }  // namespace georeg::sim
+
+namespace georeg::sim {
+namespace {
+
+// Height changes and terrain following add acceleration after the smoothing:
+// a route planned right at the limit breaks it, and the generator flies the
+// same route slower instead of failing (retries = 0 shows the failure).
+TEST(TrajectoryGenerator, AutoRouteOverADynamicsLimitIsFlownSlower) {
+  const auto city = testing::grid_city();
+  FlightConfig c = city_flight();
+  c.duration_s = 60.0;
+  c.cruise_speed_mps = 6.0;
+  c.height_variation_m = 4.0;
+  c.limits.plan_accel_mps2 = c.limits.max_accel_mps2;
+  c.limits.retries = 0;
+  EXPECT_THROW(generate_trajectory(c, city.environment(), 1, "test"), InputError);
+  c.limits.retries = FlightLimits{}.retries;
+  const GeneratedTrajectory g = generate_trajectory(c, city.environment(), 1, "test");
+  EXPECT_LE(g.check.max_accel_mps2, c.limits.max_accel_mps2);
+  EXPECT_LE(g.check.max_jerk_mps3, c.limits.max_jerk_mps3);
+  EXPECT_LE(g.check.max_speed_mps, c.limits.max_speed_mps);
+  EXPECT_NEAR(g.truth.duration(), c.duration_s, c.knot_dt_s + 1e-9);
+}
+
+}  // namespace
+}  // namespace georeg::sim

@@ -92,6 +92,8 @@ std::vector<GnssEpoch> simulate_gnss(const TrueTrajectory& truth, double t_begin
   BurstProcess dropout(std::min(dropout_share, 0.99), c.dropout_burst_s, dt, rng);
   Eigen::Vector3d outlier_offset = draw_outlier(c, rng);
   Eigen::Vector3d mp = Eigen::Vector3d::Zero();
+  double mp_magnitude = 0.0, mp_vertical = 0.0;      // low-passed horizontal size [m], vertical part [m]
+  Eigen::Vector2d mp_direction = Eigen::Vector2d::UnitX();  // low-passed horizontal direction (unit)
   const double alpha = c.multipath_tau_s > 0.0 ? 1.0 - std::exp(-dt / c.multipath_tau_s) : 1.0;
   const double sigma_model_h2 = c.bias_horizontal_sigma_m * c.bias_horizontal_sigma_m +
                                 c.noise_horizontal_m * c.noise_horizontal_m;
@@ -126,9 +128,17 @@ std::vector<GnssEpoch> simulate_gnss(const TrueTrajectory& truth, double t_begin
     const double base_angle = one_sided > 1e-6 ? std::atan2(away.y(), away.x()) : 0.0;
     // Symmetric blocking (canyon): the direction is mostly the random wander.
     const double angle = base_angle + mp_angle.value() / std::max(0.25, one_sided);
-    const Eigen::Vector3d mp_target(target * std::cos(angle), target * std::sin(angle),
-                                    c.multipath_vertical_ratio * target * std::tanh(mp_up.value()));
-    mp += alpha * (mp_target - mp);
+    // Magnitude and direction follow their targets separately: low-passing the
+    // offset vector itself would let a wandering direction cancel the offset,
+    // i.e. make multipath smallest in the most symmetric (deepest) canyons.
+    // The receiver ran before the first epoch: it starts settled on its target.
+    const double a = k == 0 ? 1.0 : alpha;
+    mp_magnitude += a * (target - mp_magnitude);
+    const Eigen::Vector2d dir_target(std::cos(angle), std::sin(angle));
+    const Eigen::Vector2d dir_next = mp_direction + a * (dir_target - mp_direction);
+    if (dir_next.norm() > 1e-9) mp_direction = dir_next.normalized();
+    mp_vertical += a * (c.multipath_vertical_ratio * target * std::tanh(mp_up.value()) - mp_vertical);
+    mp = Eigen::Vector3d(mp_magnitude * mp_direction.x(), mp_magnitude * mp_direction.y(), mp_vertical);
     e.multipath = mp;
 
     e.noise = {rng.normal(c.noise_horizontal_m), rng.normal(c.noise_horizontal_m),

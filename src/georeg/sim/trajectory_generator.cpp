@@ -698,6 +698,12 @@ TrajectoryCheck check_trajectory(const TrueTrajectory& truth, const FlightConfig
 
 namespace {
 
+/// A speed, acceleration or jerk limit broken by the smoothed flight (an
+/// InputError like the others; auto routes retry slower, see below).
+struct DynamicsViolation : InputError {
+  using InputError::InputError;
+};
+
 /// Finds the first violation of a limit and throws a precise InputError.
 void enforce_limits(const TrueTrajectory& truth, const FlightConfig& c, const FlightEnvironment& env,
                     const Route& route, const std::vector<PathSample>& path, const TimeLaw& law, double pre,
@@ -720,13 +726,13 @@ void enforce_limits(const TrueTrajectory& truth, const FlightConfig& c, const Fl
     const TrueState s = truth.state(t);
     const std::string at = " at map " + fmt_xyz(s.p_map);
     if (s.v_map.norm() > L.max_speed_mps * 1.001)
-      throw InputError(source, where(t), "speed " + fmt(s.v_map.norm()) + " m/s" + at +
+      throw DynamicsViolation(source, where(t), "speed " + fmt(s.v_map.norm()) + " m/s" + at +
                                              " exceeds flight.limits.max_speed_mps = " + fmt(L.max_speed_mps));
     if (s.a_map.norm() > L.max_accel_mps2)
-      throw InputError(source, where(t), "acceleration " + fmt(s.a_map.norm()) + " m/s^2" + at +
+      throw DynamicsViolation(source, where(t), "acceleration " + fmt(s.a_map.norm()) + " m/s^2" + at +
                                              " exceeds flight.limits.max_accel_mps2 = " + fmt(L.max_accel_mps2));
     if (!first && (s.a_map - prev_a).norm() / kStep > L.max_jerk_mps3)
-      throw InputError(source, where(t), "jerk " + fmt((s.a_map - prev_a).norm() / kStep) + " m/s^3" + at +
+      throw DynamicsViolation(source, where(t), "jerk " + fmt((s.a_map - prev_a).norm() / kStep) + " m/s^3" + at +
                                              " exceeds flight.limits.max_jerk_mps3 = " + fmt(L.max_jerk_mps3));
     prev_a = s.a_map;
     first = false;
@@ -757,8 +763,10 @@ void enforce_limits(const TrueTrajectory& truth, const FlightConfig& c, const Fl
 // generate_trajectory
 // ---------------------------------------------------------------------------
 
-GeneratedTrajectory generate_trajectory(const FlightConfig& c, const FlightEnvironment& env, std::uint64_t seed,
-                                        const std::string& source) {
+namespace {
+
+GeneratedTrajectory generate_once(const FlightConfig& c, const FlightEnvironment& env, std::uint64_t seed,
+                                  const std::string& source) {
   if (!env.ground_z || !env.top_z)
     throw std::invalid_argument("generate_trajectory: environment needs ground_z and top_z");
   const FlightLimits& L = c.limits;
@@ -884,6 +892,27 @@ GeneratedTrajectory generate_trajectory(const FlightConfig& c, const FlightEnvir
   enforce_limits(out.truth, c, env, out.route, path, law, pre, source);
   out.check = check_trajectory(out.truth, c, env);
   return out;
+}
+
+}  // namespace
+
+GeneratedTrajectory generate_trajectory(const FlightConfig& c, const FlightEnvironment& env, std::uint64_t seed,
+                                        const std::string& source) {
+  // An auto route is planned with plan_accel_mps2 and cruise_speed_mps, but the
+  // terrain following and height changes add vertical acceleration after the
+  // smoothing: when the result breaks a dynamics limit, the same route is flown
+  // slower (speed and planned acceleration x retry_slowdown), a few times.
+  FlightConfig cur = c;
+  for (int attempt = 0;; ++attempt) {
+    try {
+      return generate_once(cur, env, seed, source);
+    } catch (const DynamicsViolation& e) {
+      if (c.route != RouteMode::kAuto || attempt >= c.limits.retries) throw;
+      spdlog::info("{}; flying the auto route slower", e.what());
+      cur.cruise_speed_mps *= c.limits.retry_slowdown;
+      cur.limits.plan_accel_mps2 *= c.limits.retry_slowdown;
+    }
+  }
 }
 
 }  // namespace georeg::sim
