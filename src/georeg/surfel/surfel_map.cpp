@@ -165,6 +165,16 @@ struct SurfelMap::Level {
     }
   }
 
+  /// Room for n cells without regrowing (deserialisation knows the count).
+  void reserve_cells(std::size_t n) {
+    cell_key.reserve(n);
+    acc.reserve(n);
+    surfel_of_cell.reserve(n);
+    std::size_t capacity = keys.size();
+    while (2 * (n + 1) > capacity) capacity *= 2;
+    if (capacity != keys.size()) rehash(capacity);
+  }
+
   std::int64_t lookup(std::uint64_t key) const {
     std::uint64_t h = mix(key) & mask;
     while (true) {
@@ -455,6 +465,11 @@ void put_surfel(std::ostream& o, const Surfel& s) {
   put(o, s.count);
 }
 
+/// Reads the stream through a block buffer: a map holds millions of small
+/// fields, and one istream::read per double cost seconds per km² of model.
+/// The buffer reads ahead of the map's end; unread() seeks the stream back to
+/// the first byte after the map, so what follows it (the model cache's height
+/// map) can be read next. The stream must be seekable.
 class Reader {
  public:
   Reader(std::istream& in, const std::string& source) : in_(in), source_(source) {}
@@ -463,10 +478,17 @@ class Reader {
   }
   [[noreturn]] void fail(const std::string& what) const { fail(what, pos_); }
   void raw(void* dst, std::size_t n, const char* what) {
-    in_.read(static_cast<char*>(dst), static_cast<std::streamsize>(n));
-    if (static_cast<std::size_t>(in_.gcount()) != n)
-      fail(std::string("truncated: expected ") + what + " (" + std::to_string(n) + " bytes)");
-    pos_ += n;
+    char* out = static_cast<char*>(dst);
+    while (n > 0) {
+      if (head_ == buf_.size() && !refill())
+        fail(std::string("truncated: expected ") + what + " (" + std::to_string(n) + " more bytes)");
+      const std::size_t k = std::min(n, buf_.size() - head_);
+      std::memcpy(out, buf_.data() + head_, k);
+      head_ += k;
+      out += k;
+      n -= k;
+      pos_ += k;
+    }
   }
   template <class T>
   T get(const char* what) {
@@ -481,13 +503,35 @@ class Reader {
     return v;
   }
   void finite_n(double* dst, int n, const char* what) {
-    for (int i = 0; i < n; ++i) dst[i] = finite(what);
+    const std::uint64_t at = pos_;
+    raw(dst, static_cast<std::size_t>(n) * sizeof(double), what);
+    for (int i = 0; i < n; ++i)
+      if (!std::isfinite(dst[i])) fail(std::string("expected a finite ") + what, at + i * sizeof(double));
   }
   std::uint64_t pos() const { return pos_; }
+  /// Gives the bytes read ahead into the buffer back to the stream.
+  void unread() {
+    const std::size_t ahead = buf_.size() - head_;
+    if (ahead == 0) return;
+    in_.clear();
+    in_.seekg(-static_cast<std::streamoff>(ahead), std::ios::cur);
+    buf_.clear();
+    head_ = 0;
+  }
 
  private:
+  bool refill() {
+    constexpr std::size_t kBlock = 1 << 20;
+    buf_.resize(kBlock);
+    in_.read(buf_.data(), static_cast<std::streamsize>(kBlock));
+    buf_.resize(static_cast<std::size_t>(in_.gcount()));
+    head_ = 0;
+    return !buf_.empty();
+  }
   std::istream& in_;
   const std::string& source_;
+  std::vector<char> buf_;
+  std::size_t head_ = 0;
   std::uint64_t pos_ = 0;
 };
 }  // namespace
@@ -522,6 +566,15 @@ void SurfelMap::serialize(std::ostream& o) const {
 }
 
 SurfelMap SurfelMap::deserialize(std::istream& in, const std::string& source) {
+  // Bytes from here to the end of the stream (-1 when it cannot tell).
+  std::int64_t stream_left = -1;
+  if (const std::streampos here = in.tellg(); here != std::streampos(-1)) {
+    in.seekg(0, std::ios::end);
+    const std::streampos end = in.tellg();
+    in.seekg(here);
+    if (end != std::streampos(-1) && in) stream_left = static_cast<std::int64_t>(end - here);
+    in.clear();
+  }
   Reader r(in, source);
   char magic[8];
   r.raw(magic, sizeof(magic), "magic 'GRSURFEL'");
@@ -555,8 +608,15 @@ SurfelMap SurfelMap::deserialize(std::istream& in, const std::string& source) {
     const std::uint64_t at_nc = r.pos();
     const auto nc = r.get<std::uint64_t>("cell count");
     if (nc >= std::numeric_limits<std::uint32_t>::max()) r.fail("implausible cell count", at_nc);
-    l.cell_key.reserve(std::min<std::uint64_t>(nc, 1u << 20));
-    l.acc.reserve(std::min<std::uint64_t>(nc, 1u << 20));
+    // Every cell record takes kCellBytes: a count the rest of the stream cannot hold is a corrupt file, not
+    // a reason to reserve gigabytes. Otherwise reserve it all at once (no regrowing, no rehashing).
+    constexpr std::uint64_t kCellBytes = 8 + 4 + 1 + 9 * 8;
+    if (stream_left >= 0 && nc > static_cast<std::uint64_t>(stream_left) / kCellBytes)
+      r.fail("truncated: " + std::to_string(nc) + " cells announced, the remaining " +
+                 std::to_string(stream_left) + " bytes hold at most " +
+                 std::to_string(static_cast<std::uint64_t>(stream_left) / kCellBytes),
+             at_nc);
+    l.reserve_cells(stream_left >= 0 ? nc : std::min<std::uint64_t>(nc, 1u << 20));
     for (std::uint64_t i = 0; i < nc; ++i) {
       const std::uint64_t at_cell = r.pos();
       const auto key = r.get<std::uint64_t>("cell key");
@@ -607,6 +667,7 @@ SurfelMap SurfelMap::deserialize(std::istream& in, const std::string& source) {
           l.surfel_of_cell[ci] < 0)
         r.fail("finalized cell " + std::to_string(ci) + " has enough points but no surfel", at_ns);
   }
+  r.unread();
   return m;
 }
 

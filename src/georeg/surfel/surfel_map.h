@@ -132,7 +132,9 @@ class SurfelMap {
 
   /// Binary serialisation (little-endian, versioned; exact round trip of
   /// config, cell accumulators and surfels). deserialize() throws InputError
-  /// naming `source` and the byte offset on truncated or inconsistent input.
+  /// naming `source` and the byte offset on truncated or inconsistent input;
+  /// it reads `in` in blocks and seeks back to the byte after the map (`in`
+  /// must be seekable: a file or string stream).
   void serialize(std::ostream& out) const;
   static SurfelMap deserialize(std::istream& in, const std::string& source = "<surfel stream>");
 
