@@ -15,6 +15,7 @@ GlobalOptions& global_options();
 // Registration functions, one per cmd_<name>.cpp (keep alphabetical).
 void add_info_command(CLI::App& app);
 void add_model_command(CLI::App& app);
+void add_odometry_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 
 }  // namespace georeg::cli
