@@ -130,7 +130,7 @@ void describe(V& v, LoopConfig& c) {
 struct SolverConfig {
   int max_iterations = 50;
   int threads = 2;
-  double function_tolerance = 1e-8;
+  double function_tolerance = 1e-6;  ///< relative cost change; 1e-6 stops at ~mm changes on flights
   double gradient_tolerance = 1e-10;
   double parameter_tolerance = 1e-10;
   std::string linear_solver = "sparse_normal_cholesky";  ///< or "sparse_schur", "dense_qr"
