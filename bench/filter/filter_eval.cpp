@@ -2,7 +2,10 @@
 // ignored) against the labels of simulated dataset folders, and its time per
 // scan. Reproduces the issue-5 figure:
 //
-//   georeg_filter_eval [--every N] [--threads T] [--config filter.yaml] [--no-attitude] DIR...
+//   georeg_filter_eval [--every N] [--repeat R] [--threads T] [--config filter.yaml] [--no-attitude] DIR...
+//
+// --every N evaluates every N-th scan; --repeat R times each scan R times and
+// keeps the median (the figure printed is the median over scans of those).
 //
 // Each DIR is a dataset folder (georeg simulate). Labels in the PLYs are the
 // reference: simulate with `--set lidar.label_confusion_rate=0` for exact
@@ -34,7 +37,7 @@ using namespace georeg;
 
 int usage() {
   std::fprintf(stderr,
-               "usage: georeg_filter_eval [--every N] [--threads T] [--config filter.yaml] [--no-attitude] DIR...\n");
+               "usage: georeg_filter_eval [--every N] [--repeat R] [--threads T] [--config filter.yaml] [--no-attitude] DIR...\n");
   return 2;
 }
 
@@ -61,7 +64,7 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::size_t every = 1;
+  std::size_t every = 1, repeat = 1;
   int threads = 0;
   bool use_attitude = true;
   std::string config_path;
@@ -69,6 +72,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--every" && i + 1 < argc) every = std::max<std::size_t>(1, std::strtoul(argv[++i], nullptr, 10));
+    else if (a == "--repeat" && i + 1 < argc) repeat = std::max<std::size_t>(1, std::strtoul(argv[++i], nullptr, 10));
     else if (a == "--threads" && i + 1 < argc) threads = std::atoi(argv[++i]);
     else if (a == "--config" && i + 1 < argc) config_path = argv[++i];
     else if (a == "--no-attitude") use_attitude = false;
@@ -89,7 +93,7 @@ int main(int argc, char** argv) {
       const io::Dataset ds = io::open_dataset(dir);
       filter::KeepScore total;
       std::vector<double> ms;
-      std::size_t points = 0, non_finite = 0;
+      std::size_t points = 0, non_finite = 0, voxels = 0, planar = 0, segments = 0, building_segments = 0;
       Progress progress("filter " + dir, ds.num_scans());
       for (std::size_t i = 0; i < ds.num_scans(); i += every) {
         const sensors::Scan scan = ds.load_scan(i);
@@ -98,16 +102,29 @@ int main(int argc, char** argv) {
         const double t_mid = scan.stamp + 0.5 / ds.info.lidar.rate_hz;
         const Eigen::Vector3f up = use_attitude ? up_in_lidar(ds, t_mid) : Eigen::Vector3f::UnitZ();
         filter::FilterStats st;
-        const Stopwatch sw;
-        const std::vector<std::uint8_t> mask = filter::keep_mask(scan.cloud, up, config, &st);
-        ms.push_back(sw.milliseconds());
+        std::vector<std::uint8_t> mask;
+        std::vector<double> runs;
+        for (std::size_t r = 0; r < repeat; ++r) {
+          const Stopwatch sw;
+          mask = filter::keep_mask(scan.cloud, up, config, &st);
+          runs.push_back(sw.milliseconds());
+        }
+        ms.push_back(median(runs));
         total += filter::score_keep_mask(mask, scan.cloud.label, config);
         points += scan.cloud.size();
         non_finite += st.non_finite;
+        voxels += st.voxels;
+        planar += st.planar_voxels;
+        segments += st.segments;
+        building_segments += st.building_segments;
         progress.update(i + 1);
       }
       progress.finish();
       std::printf("%s: %zu scans, %zu points (%zu non-finite)\n", dir.c_str(), ms.size(), points, non_finite);
+      const double ns = static_cast<double>(std::max<std::size_t>(1, ms.size()));
+      std::printf("  per scan: %.0f voxels (%.0f planar), %.0f segments (%.0f building)\n",
+                  static_cast<double>(voxels) / ns, static_cast<double>(planar) / ns, static_cast<double>(segments) / ns,
+                  static_cast<double>(building_segments) / ns);
       std::printf("  precision %.4f  recall %.4f  (TP %zu FP %zu FN %zu TN %zu)\n", total.precision(), total.recall(),
                   total.true_positive, total.false_positive, total.false_negative, total.true_negative);
       for (int l = 1; l < sensors::kNumLabels; ++l) {

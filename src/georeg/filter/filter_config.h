@@ -26,6 +26,7 @@ struct GeometricConfig {
   double voxel_size_m = 0.5;             ///< edge of the feature voxels
   int neighbourhood_voxels = 1;          ///< neighbourhood radius in voxels (1 = 3x3x3 block)
   int min_neighbourhood_points = 6;      ///< fewer points: no reliable normal (point is clutter)
+  int min_voxel_points = 6;              ///< a non-planar block is retried on the voxel's own points when it has this many
   // Local planarity from the neighbourhood covariance, eigenvalues l0 <= l1 <= l2.
   double max_thickness_m = 0.08;         ///< sqrt(l0): plane thickness (range noise + surface roughness)
   double max_thickness_ratio = 0.2;      ///< sqrt(l0 / l1): flat relative to its width
@@ -34,6 +35,7 @@ struct GeometricConfig {
   double ground_cell_m = 1.0;            ///< cell of the lowest-point grid
   double ground_window_m = 5.0;          ///< local ground = lowest point within this radius
   double ground_height_m = 0.35;         ///< ground points are at most this high above the local ground
+  double ground_always_m = 0.1;          ///< ... and up to this height even without a plane (rough ground, foot of walls)
   double ground_max_slope = 0.08;        ///< terrain slope allowed inside the window (adds slope x distance)
   // Region growing of planar voxels into segments.
   double segment_max_angle_deg = 12.0;   ///< max angle between neighbouring voxel normals
@@ -41,8 +43,10 @@ struct GeometricConfig {
   // A segment is building when it is big and reaches high enough; small
   // isolated segments (people, cars, poles, fences) are dropped.
   double building_min_top_m = 2.6;       ///< segment top above the local ground
-  double building_min_extent_m = 3.0;    ///< largest side of the segment's bounding box
-  int building_min_points = 40;          ///< points in the segment
+  double building_min_extent_m = 2.0;    ///< largest side of the segment's bounding box
+  int building_min_points = 20;          ///< points in the segment
+  double building_max_thickness_m = 0.15;  ///< sqrt(l0) of the whole segment: one plane, not a curved canopy
+  double building_min_purity = 0.6;      ///< share of the points around the segment that are its own (not inside a crown)
   // Points of voxels without a clean plane (edges, corners, the foot of a
   // wall, kerbs) join a neighbouring building or ground plane they lie on.
   double snap_distance_m = 0.1;          ///< max distance from the neighbouring voxel's plane
@@ -55,6 +59,9 @@ void describe(V& v, GeometricConfig& c) {
           "neighbourhood radius in voxels for normals and planarity (1 = 3x3x3 block)").range(0, 3);
   v.field("min_neighbourhood_points", c.min_neighbourhood_points,
           "minimum points in a neighbourhood for a normal; sparser points are clutter").range(3, 100000);
+  v.field("min_voxel_points", c.min_voxel_points,
+          "a voxel whose block is not planar (edge, corner) is tested on its own points when it has at least this many")
+      .range(3, 100000);
   v.field("max_thickness_m", c.max_thickness_m, "planar: sqrt(l0) of the neighbourhood covariance at most this [m]")
       .range(0.0, 10.0);
   v.field("max_thickness_ratio", c.max_thickness_ratio, "planar: sqrt(l0/l1) at most this (flat relative to its width)")
@@ -67,6 +74,10 @@ void describe(V& v, GeometricConfig& c) {
       .range(0.0, 1000.0);
   v.field("ground_height_m", c.ground_height_m,
           "ground points are at most this high above the local ground (and lie on a near-horizontal plane) [m]")
+      .range(0.0, 100.0);
+  v.field("ground_always_m", c.ground_always_m,
+          "points at most this high above the local ground are ground even without a near-horizontal plane "
+          "(rough ground, kerbs, the foot of walls) [m]")
       .range(0.0, 100.0);
   v.field("ground_max_slope", c.ground_max_slope,
           "terrain slope tolerated inside the ground window (height tolerance grows by slope x distance)")
@@ -82,6 +93,14 @@ void describe(V& v, GeometricConfig& c) {
           "building segment: largest side of its bounding box at least this [m]").range(0.0, 1000.0);
   v.field("building_min_points", c.building_min_points, "building segment: at least this many points")
       .range(1, 100000000);
+  v.field("building_max_thickness_m", c.building_max_thickness_m,
+          "building segment: sqrt(l0) of all its points at most this [m] (one plane; tree crowns grow curved "
+          "segments from facet to facet)")
+      .range(0.0, 100.0);
+  v.field("building_min_purity", c.building_min_purity,
+          "building segment: at least this share of the points in the 3x3x3 blocks around its voxels are its own "
+          "(walls and roofs border free space; a flat facet in a tree crown is embedded among leaves)")
+      .range(0.0, 1.0);
   v.field("snap_distance_m", c.snap_distance_m,
           "a point without a clean plane of its own (edge, corner, foot of a wall, kerb) joins a neighbouring "
           "building or ground plane within this distance [m]")

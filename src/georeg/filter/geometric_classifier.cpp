@@ -81,6 +81,7 @@ std::vector<Label> classify_points(const std::vector<Eigen::Vector3f>& points, c
 
   // Per point: ground, building or clutter.
   const float snap = static_cast<float>(config.snap_distance_m);
+  const float ground_always = static_cast<float>(config.ground_always_m);
   const int min_pts = config.min_neighbourhood_points;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 256), [&](const tbb::blocked_range<std::size_t>& range) {
     std::vector<Plane> planes;
@@ -103,7 +104,7 @@ std::vector<Label> classify_points(const std::vector<Eigen::Vector3f>& points, c
             if (std::abs(pl.n.dot(points[i] - pl.p)) > snap) continue;
             on |= pl.role;
           }
-        if (low && (sparse || (on & kGroundPlane)))
+        if (low && (sparse || (on & kGroundPlane) || h[i] <= ground_always))
           out[i] = Label::kGround;
         else if (on & kBuildingPlane)
           out[i] = Label::kBuilding;

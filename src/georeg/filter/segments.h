@@ -18,6 +18,8 @@ struct Segment {
   std::int32_t points = 0;
   Eigen::AlignedBox3f box;              ///< of the segment's points
   float top_above_ground_m = -1e30f;    ///< highest point above the local ground
+  float thickness_m = 0.f;              ///< sqrt(l0) of all its points: one plane, or a curved surface (canopy)?
+  float purity = 0.f;                   ///< its points / points of the 3x3x3 blocks around its voxels
   bool building = false;                ///< passes the building_min_* tests
 };
 
@@ -32,7 +34,7 @@ struct VoxelExtent {
   float top_above_ground_m = -1e30f;
 };
 
-/// Segments of the planar voxels of `vf`; `extent` has one entry per voxel.
+/// Segments of the planar voxels (moments of vf's voxels) of `vf`; `extent` has one entry per voxel.
 Segmentation segment_planar_voxels(const VoxelFeatures& vf, const std::vector<VoxelExtent>& extent,
                                    const GeometricConfig& config);
 

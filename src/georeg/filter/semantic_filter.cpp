@@ -47,6 +47,8 @@ void validate(const FilterConfig& c) {
           "expected 0..3", g.neighbourhood_voxels);
   require(g.min_neighbourhood_points >= 3, "geometric.min_neighbourhood_points", "expected >= 3",
           g.min_neighbourhood_points);
+  require(g.min_voxel_points >= 3, "geometric.min_voxel_points", "expected >= 3", g.min_voxel_points);
+  require(g.ground_always_m >= 0, "geometric.ground_always_m", "expected >= 0", g.ground_always_m);
   require(g.max_thickness_m >= 0, "geometric.max_thickness_m", "expected >= 0", g.max_thickness_m);
   require(g.max_thickness_ratio >= 0 && g.max_thickness_ratio <= 1, "geometric.max_thickness_ratio",
           "expected [0, 1]", g.max_thickness_ratio);
@@ -60,6 +62,10 @@ void validate(const FilterConfig& c) {
   require(g.segment_max_angle_deg >= 0 && g.segment_max_angle_deg <= 90, "geometric.segment_max_angle_deg",
           "expected [0, 90]", g.segment_max_angle_deg);
   require(g.segment_max_offset_m >= 0, "geometric.segment_max_offset_m", "expected >= 0", g.segment_max_offset_m);
+  require(g.building_max_thickness_m >= 0, "geometric.building_max_thickness_m", "expected >= 0",
+          g.building_max_thickness_m);
+  require(g.building_min_purity >= 0 && g.building_min_purity <= 1, "geometric.building_min_purity",
+          "expected [0, 1]", g.building_min_purity);
   require(g.building_min_points >= 1, "geometric.building_min_points", "expected >= 1", g.building_min_points);
   require(g.snap_distance_m >= 0, "geometric.snap_distance_m", "expected >= 0", g.snap_distance_m);
   require(g.ground_max_normal_angle_deg >= 0 && g.ground_max_normal_angle_deg <= 90,

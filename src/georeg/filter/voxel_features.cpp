@@ -9,29 +9,34 @@
 
 namespace georeg::filter {
 
-namespace {
-// First and second moments of a set of points: n, sum p, sum p p^T (upper).
-struct Moments {
-  double n = 0;
-  Eigen::Vector3d s = Eigen::Vector3d::Zero();
-  std::array<double, 6> ss{};  // xx xy xz yy yz zz
-  void add(const Eigen::Vector3d& p) {
-    n += 1;
-    s += p;
-    ss[0] += p.x() * p.x();
-    ss[1] += p.x() * p.y();
-    ss[2] += p.x() * p.z();
-    ss[3] += p.y() * p.y();
-    ss[4] += p.y() * p.z();
-    ss[5] += p.z() * p.z();
-  }
-  void add(const Moments& o) {
-    n += o.n;
-    s += o.s;
-    for (int k = 0; k < 6; ++k) ss[static_cast<std::size_t>(k)] += o.ss[static_cast<std::size_t>(k)];
-  }
-};
-}  // namespace
+void Moments::add(const Eigen::Vector3d& p) {
+  n += 1;
+  s += p;
+  ss[0] += p.x() * p.x();
+  ss[1] += p.x() * p.y();
+  ss[2] += p.x() * p.z();
+  ss[3] += p.y() * p.y();
+  ss[4] += p.y() * p.z();
+  ss[5] += p.z() * p.z();
+}
+
+void Moments::add(const Moments& o) {
+  n += o.n;
+  s += o.s;
+  for (std::size_t k = 0; k < 6; ++k) ss[k] += o.ss[k];
+}
+
+Eigen::Matrix3d Moments::covariance() const {
+  const Eigen::Vector3d mu = s / n;
+  Eigen::Matrix3d C;
+  C(0, 0) = ss[0] / n - mu.x() * mu.x();
+  C(0, 1) = C(1, 0) = ss[1] / n - mu.x() * mu.y();
+  C(0, 2) = C(2, 0) = ss[2] / n - mu.x() * mu.z();
+  C(1, 1) = ss[3] / n - mu.y() * mu.y();
+  C(1, 2) = C(2, 1) = ss[4] / n - mu.y() * mu.z();
+  C(2, 2) = ss[5] / n - mu.z() * mu.z();
+  return C;
+}
 
 VoxelFeatures compute_voxel_features(const std::vector<Eigen::Vector3f>& points,
                                      const std::vector<std::uint8_t>& valid, const GeometricConfig& config,
@@ -44,6 +49,8 @@ VoxelFeatures compute_voxel_features(const std::vector<Eigen::Vector3f>& points,
   std::vector<Moments> own;
   std::vector<Eigen::Vector3i> coords;
   std::size_t skipped = 0;
+  Eigen::Vector3d ref = Eigen::Vector3d::Zero();
+  bool have_ref = false;
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (!valid[i]) continue;
     const Eigen::Vector3i c = voxel_coord(points[i], inv);
@@ -51,19 +58,24 @@ VoxelFeatures compute_voxel_features(const std::vector<Eigen::Vector3f>& points,
       ++skipped;
       continue;
     }
+    if (!have_ref) {
+      ref = points[i].cast<double>();
+      have_ref = true;
+    }
     const std::int32_t v = vf.hash.insert(voxel_key(c));
     if (static_cast<std::size_t>(v) == own.size()) {
       own.emplace_back();
       coords.push_back(c);
     }
     vf.point_voxel[i] = v;
-    // Moments relative to the voxel corner keep the sums small (map-frame clouds).
-    own[static_cast<std::size_t>(v)].add((points[i] - c.cast<float>() * vf.voxel_size_m).cast<double>());
+    own[static_cast<std::size_t>(v)].add(points[i].cast<double>() - ref);
   }
   if (out_of_range) *out_of_range = skipped;
+  vf.reference = ref;
 
   const std::size_t nv = own.size();
   vf.voxels.resize(nv);
+  vf.block.assign(nv * VoxelFeatures::kNeighbours, VoxelHash::kNone);
   const int r = config.neighbourhood_voxels;
   const double max_thick2 = config.max_thickness_m * config.max_thickness_m;
   const double max_ratio2 = config.max_thickness_ratio * config.max_thickness_ratio;
@@ -73,47 +85,27 @@ VoxelFeatures compute_voxel_features(const std::vector<Eigen::Vector3f>& points,
       Voxel& vx = vf.voxels[v];
       vx.coord = coords[v];
       vx.points = static_cast<std::int32_t>(own[v].n);
-      const Eigen::Vector3d corner = coords[v].cast<double>() * vf.voxel_size_m;
-      vx.mean = (corner + own[v].s / own[v].n).cast<float>();
-      // Neighbourhood moments, shifted to this voxel's corner.
-      Moments m;
-      for (int dx = -r; dx <= r; ++dx)
-        for (int dy = -r; dy <= r; ++dy)
-          for (int dz = -r; dz <= r; ++dz) {
-            const Eigen::Vector3i d(dx, dy, dz);
-            const Eigen::Vector3i c = coords[v] + d;
-            if (!voxel_coord_in_range(c)) continue;
-            const std::int32_t j = vf.hash.find(voxel_key(c));
-            if (j == VoxelHash::kNone) continue;
-            const Moments& o = own[static_cast<std::size_t>(j)];
-            if (d.isZero()) {
-              m.add(o);
-              continue;
-            }
-            // Shift o's moments by t = offset of its corner: p' = p + t.
-            const Eigen::Vector3d t = d.cast<double>() * vf.voxel_size_m;
-            Moments sh = o;
-            sh.s = o.s + o.n * t;
-            sh.ss[0] = o.ss[0] + 2 * t.x() * o.s.x() + o.n * t.x() * t.x();
-            sh.ss[1] = o.ss[1] + t.x() * o.s.y() + t.y() * o.s.x() + o.n * t.x() * t.y();
-            sh.ss[2] = o.ss[2] + t.x() * o.s.z() + t.z() * o.s.x() + o.n * t.x() * t.z();
-            sh.ss[3] = o.ss[3] + 2 * t.y() * o.s.y() + o.n * t.y() * t.y();
-            sh.ss[4] = o.ss[4] + t.y() * o.s.z() + t.z() * o.s.y() + o.n * t.y() * t.z();
-            sh.ss[5] = o.ss[5] + 2 * t.z() * o.s.z() + o.n * t.z() * t.z();
-            m.add(sh);
+      vx.mean = (ref + own[v].s / own[v].n).cast<float>();
+      vx.moments = own[v];
+      std::int32_t* b = vf.block.data() + v * VoxelFeatures::kNeighbours;
+      int k = 0;
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz, ++k) {
+            const Eigen::Vector3i c = coords[v] + Eigen::Vector3i(dx, dy, dz);
+            if (voxel_coord_in_range(c)) b[k] = vf.hash.find(voxel_key(c));
           }
+    }
+  });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 256), [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t v = range.begin(); v != range.end(); ++v) {
+      Voxel& vx = vf.voxels[v];
+      Moments m;
+      for_each_neighbour(vf, v, r, [&](std::size_t j) { m.add(own[j]); });
       vx.neighbourhood_points = static_cast<std::int32_t>(m.n);
       if (m.n < config.min_neighbourhood_points) continue;
-      const Eigen::Vector3d mu = m.s / m.n;
-      Eigen::Matrix3d C;
-      C(0, 0) = m.ss[0] / m.n - mu.x() * mu.x();
-      C(0, 1) = C(1, 0) = m.ss[1] / m.n - mu.x() * mu.y();
-      C(0, 2) = C(2, 0) = m.ss[2] / m.n - mu.x() * mu.z();
-      C(1, 1) = m.ss[3] / m.n - mu.y() * mu.y();
-      C(1, 2) = C(2, 1) = m.ss[4] / m.n - mu.y() * mu.z();
-      C(2, 2) = m.ss[5] / m.n - mu.z() * mu.z();
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-      es.computeDirect(C);
+      es.computeDirect(m.covariance());
       const Eigen::Vector3d l = es.eigenvalues().cwiseMax(0.0);  // ascending
       Eigen::Vector3d n = es.eigenvectors().col(0);
       if (n.z() < 0) n = -n;
@@ -122,6 +114,20 @@ VoxelFeatures compute_voxel_features(const std::vector<Eigen::Vector3f>& points,
       vx.thickness_ratio = l(1) > 0 ? static_cast<float>(std::sqrt(l(0) / l(1))) : 1.f;
       vx.width_ratio = l(2) > 0 ? static_cast<float>(std::sqrt(l(1) / l(2))) : 0.f;
       vx.planar = l(0) <= max_thick2 && l(0) <= max_ratio2 * l(1) && l(1) >= min_width2 * l(2) && l(2) > 0;
+      if (vx.planar || own[v].n < config.min_voxel_points) continue;
+      // Second, finer scale: the voxel's own points. Near an edge or corner the
+      // block spans both faces while the voxel itself may lie on one of them.
+      es.computeDirect(own[v].covariance());
+      const Eigen::Vector3d lo = es.eigenvalues().cwiseMax(0.0);
+      if (lo(0) <= max_thick2 && lo(0) <= max_ratio2 * lo(1) && lo(1) >= min_width2 * lo(2) && lo(2) > 0) {
+        Eigen::Vector3d no = es.eigenvectors().col(0);
+        if (no.z() < 0) no = -no;
+        vx.normal = no.cast<float>();
+        vx.thickness_m = static_cast<float>(std::sqrt(lo(0)));
+        vx.thickness_ratio = lo(1) > 0 ? static_cast<float>(std::sqrt(lo(0) / lo(1))) : 1.f;
+        vx.width_ratio = static_cast<float>(std::sqrt(lo(1) / lo(2)));
+        vx.planar = true;
+      }
     }
   });
   return vf;

@@ -8,12 +8,23 @@
 
 namespace georeg::filter {
 
+inline constexpr int kVoxelKeyBits = 21;
+inline constexpr std::int32_t kVoxelKeyBias = 1 << (kVoxelKeyBits - 1);
+
+/// True when every coordinate of v fits voxel_key() (within +-2^20).
+inline bool voxel_coord_in_range(const Eigen::Vector3i& v) {
+  return (v.array() >= -kVoxelKeyBias).all() && (v.array() < kVoxelKeyBias).all();
+}
 /// Packs integer voxel coordinates (each within +-2^20) into one 64-bit key.
-std::uint64_t voxel_key(const Eigen::Vector3i& v);
-/// Integer voxel coordinates of p for voxels of edge `voxel_m` (> 0).
-Eigen::Vector3i voxel_coord(const Eigen::Vector3f& p, float inv_voxel_m);
-/// True when every coordinate of v fits voxel_key().
-bool voxel_coord_in_range(const Eigen::Vector3i& v);
+inline std::uint64_t voxel_key(const Eigen::Vector3i& v) {
+  constexpr std::uint64_t mask = (std::uint64_t{1} << kVoxelKeyBits) - 1;
+  const auto f = [](int c) { return static_cast<std::uint64_t>(c + kVoxelKeyBias) & mask; };
+  return (f(v.x()) << (2 * kVoxelKeyBits)) | (f(v.y()) << kVoxelKeyBits) | f(v.z());
+}
+/// Integer voxel coordinates of p for voxels of edge 1 / inv_voxel_m.
+inline Eigen::Vector3i voxel_coord(const Eigen::Vector3f& p, float inv_voxel_m) {
+  return (p * inv_voxel_m).array().floor().cast<int>();
+}
 
 class VoxelHash {
  public:
@@ -30,11 +41,16 @@ class VoxelHash {
   const std::vector<std::uint64_t>& keys() const { return keys_; }
 
  private:
+  struct Slot {
+    std::uint64_t key;
+    std::int32_t index;
+  };
   void grow();
-  std::vector<std::uint64_t> slot_key_;
-  std::vector<std::int32_t> slot_index_;
+  std::uint64_t home(std::uint64_t key) const;
+  std::vector<Slot> slots_;
   std::vector<std::uint64_t> keys_;
   std::uint64_t mask_ = 0;
+  int shift_ = 64;
 };
 
 }  // namespace georeg::filter
