@@ -19,6 +19,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cstdio>
+#include <ctime>
 #include <cstdlib>
 #include <exception>
 #include <memory>
@@ -53,6 +54,14 @@ Eigen::Vector3f up_in_lidar(const io::Dataset& ds, double t) {
     q_enu_body = it->q_enu_body;
   }
   return ((q_enu_body * q_body_lidar).conjugate() * Eigen::Vector3d::UnitZ()).cast<float>();
+}
+
+/// CPU time of the whole process (all threads) [ms]: the cost of a call on a
+/// loaded machine, where wall time mostly measures the other processes.
+double cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 
 double median(std::vector<double> v) {
@@ -92,7 +101,7 @@ int main(int argc, char** argv) {
     for (const std::string& dir : dirs) {
       const io::Dataset ds = io::open_dataset(dir);
       filter::KeepScore total;
-      std::vector<double> ms;
+      std::vector<double> ms, cpu;
       std::size_t points = 0, non_finite = 0, voxels = 0, planar = 0, segments = 0, building_segments = 0;
       Progress progress("filter " + dir, ds.num_scans());
       for (std::size_t i = 0; i < ds.num_scans(); i += every) {
@@ -103,13 +112,16 @@ int main(int argc, char** argv) {
         const Eigen::Vector3f up = use_attitude ? up_in_lidar(ds, t_mid) : Eigen::Vector3f::UnitZ();
         filter::FilterStats st;
         std::vector<std::uint8_t> mask;
-        std::vector<double> runs;
+        std::vector<double> runs, cpu_runs;
         for (std::size_t r = 0; r < repeat; ++r) {
+          const double cpu0 = cpu_ms();
           const Stopwatch sw;
           mask = filter::keep_mask(scan.cloud, up, config, &st);
           runs.push_back(sw.milliseconds());
+          cpu_runs.push_back(cpu_ms() - cpu0);
         }
         ms.push_back(median(runs));
+        cpu.push_back(median(cpu_runs));
         total += filter::score_keep_mask(mask, scan.cloud.label, config);
         points += scan.cloud.size();
         non_finite += st.non_finite;
@@ -134,10 +146,11 @@ int main(int argc, char** argv) {
                     total.total[k], 100.0 * static_cast<double>(total.kept[k]) / static_cast<double>(total.total[k]));
       }
       const auto [mn, mx] = std::minmax_element(ms.begin(), ms.end());
-      std::printf("  time per scan: median %.2f ms (min %.2f, max %.2f)\n", median(ms), *mn, *mx);
+      std::printf("  time per scan: median %.2f ms wall (min %.2f, max %.2f), median %.2f ms CPU (all threads)\n",
+                  median(ms), *mn, *mx, median(cpu));
       char line[512];
-      std::snprintf(line, sizeof line, "RESULT %s precision %.4f recall %.4f ms_median %.2f", dir.c_str(),
-                    total.precision(), total.recall(), median(ms));
+      std::snprintf(line, sizeof line, "RESULT %s precision %.4f recall %.4f ms_median %.2f cpu_ms_median %.2f",
+                    dir.c_str(), total.precision(), total.recall(), median(ms), median(cpu));
       results.emplace_back(line);
     }
     for (const auto& r : results) std::printf("%s\n", r.c_str());

@@ -98,3 +98,49 @@ TEST(Segments, BigWallIsBuildingCarSideIsNot) {
 
 }  // namespace
 }  // namespace georeg::filter
+
+namespace georeg::filter {
+namespace {
+
+// A flat 2.5 m facet embedded in a tree crown (more leaf clumps right in front
+// of and behind it, as in the simulator's crowns) is planar and big enough,
+// but not a building: its purity is low. The same facet alone is building.
+TEST(Segments, FacetInsideACrownIsNotBuildingAloneItIs) {
+  std::vector<Eigen::Vector3f> facet, clumps;
+  const Eigen::Vector3f c(0.1f, 0.2f, 8.1f);
+  const Eigen::Vector3f a = Eigen::Vector3f(1, 0.3f, 0.5f).normalized();
+  const Eigen::Vector3f b = a.unitOrthogonal();
+  const Eigen::Vector3f n = a.cross(b);
+  for (float s = -1.25f; s <= 1.25f; s += 0.05f)
+    for (float t = -1.25f; t <= 1.25f; t += 0.05f) {
+      facet.push_back(c + s * a + t * b);
+      for (float off : {-0.6f, 0.6f}) clumps.push_back(c + s * a + t * b + off * n);
+    }
+  GeometricConfig cfg;
+  auto building_share = [&](const std::vector<Eigen::Vector3f>& pts, std::size_t n_facet) {
+    const VoxelFeatures vf = compute_voxel_features(pts, std::vector<std::uint8_t>(pts.size(), 1), cfg, nullptr);
+    std::vector<VoxelExtent> ext(vf.voxels.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      auto& e = ext[static_cast<std::size_t>(vf.point_voxel[i])];
+      e.box.extend(pts[i]);
+      e.top_above_ground_m = std::max(e.top_above_ground_m, pts[i].z());  // ground at z = 0
+    }
+    const Segmentation s = segment_planar_voxels(vf, ext, cfg);
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < n_facet; ++i) {
+      const std::int32_t id = s.voxel_segment[static_cast<std::size_t>(vf.point_voxel[i])];
+      k += id >= 0 && s.segments[static_cast<std::size_t>(id)].building;
+    }
+    return static_cast<double>(k) / static_cast<double>(n_facet);
+  };
+  EXPECT_GE(building_share(facet, facet.size()), 0.8);
+  std::vector<Eigen::Vector3f> crown = facet;
+  crown.insert(crown.end(), clumps.begin(), clumps.end());
+  EXPECT_LE(building_share(crown, facet.size()), 0.05);
+  // It is the purity test that rejects it: the facet's voxels stay planar.
+  cfg.building_min_purity = 0.0;
+  EXPECT_GE(building_share(crown, facet.size()), 0.3);
+}
+
+}  // namespace
+}  // namespace georeg::filter

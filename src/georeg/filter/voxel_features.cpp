@@ -48,6 +48,8 @@ VoxelFeatures compute_voxel_features(const std::vector<Eigen::Vector3f>& points,
   vf.point_voxel.assign(points.size(), VoxelHash::kNone);
   std::vector<Moments> own;
   std::vector<Eigen::Vector3i> coords;
+  own.reserve(points.size() / 4);
+  coords.reserve(points.size() / 4);
   std::size_t skipped = 0;
   Eigen::Vector3d ref = Eigen::Vector3d::Zero();
   bool have_ref = false;
