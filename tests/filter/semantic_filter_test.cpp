@@ -122,6 +122,7 @@ TEST(SemanticFilter, NonFinitePointsAreDroppedAndCounted) {
   const std::size_t n_bad = 50;
   for (std::size_t k = 0; k < n_bad; ++k) cloud.xyz[k * 97] = Eigen::Vector3f(nan, 0, 0);
   cloud.xyz[1] = Eigen::Vector3f(0, std::numeric_limits<float>::infinity(), 0);
+  cloud.xyz[2] = Eigen::Vector3f(1e30f, 0, 0);  // finite, but far beyond any voxel key
   for (FilterMode m : {FilterMode::kLabels, FilterMode::kGeometric}) {
     FilterConfig c;
     c.mode = m;
@@ -130,7 +131,11 @@ TEST(SemanticFilter, NonFinitePointsAreDroppedAndCounted) {
     EXPECT_EQ(st.non_finite, n_bad + 1) << mode_name(m);
     for (std::size_t k = 0; k < n_bad; ++k) EXPECT_EQ(mask[k * 97], 0);
     EXPECT_EQ(mask[1], 0);
-    EXPECT_EQ(st.ground + st.building + st.clutter + st.non_finite, cloud.size()) << mode_name(m);
+    if (m == FilterMode::kGeometric) {
+      EXPECT_EQ(st.out_of_range, 1u);
+      EXPECT_EQ(mask[2], 0);
+    }
+    EXPECT_EQ(st.ground + st.building + st.clutter + st.non_finite + st.out_of_range, cloud.size()) << mode_name(m);
   }
 }
 

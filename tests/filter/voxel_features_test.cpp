@@ -56,11 +56,12 @@ TEST(VoxelFeatures, PlaneIsPlanarWithItsNormalBlobAndLineAreNot) {
 }
 
 TEST(VoxelFeatures, InvalidAndOutOfRangePointsAreSkipped) {
-  std::vector<Eigen::Vector3f> pts = {{0, 0, 0}, {1e7f, 0, 0}, {0.1f, 0, 0}};
-  std::vector<std::uint8_t> valid = {1, 1, 0};
+  std::vector<Eigen::Vector3f> pts = {{0, 0, 0}, {1e7f, 0, 0}, {0.1f, 0, 0}, {0, -3e38f, 0}};
+  std::vector<std::uint8_t> valid = {1, 1, 0, 1};
   std::size_t oor = 0;
   const VoxelFeatures vf = compute_voxel_features(pts, valid, GeometricConfig{}, &oor);
-  EXPECT_EQ(oor, 1u);
+  EXPECT_EQ(oor, 2u);
+  EXPECT_EQ(vf.point_voxel[3], VoxelHash::kNone);
   EXPECT_EQ(vf.voxels.size(), 1u);
   EXPECT_EQ(vf.point_voxel[1], VoxelHash::kNone);
   EXPECT_EQ(vf.point_voxel[2], VoxelHash::kNone);

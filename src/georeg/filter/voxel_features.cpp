@@ -55,11 +55,14 @@ VoxelFeatures compute_voxel_features(const std::vector<Eigen::Vector3f>& points,
   bool have_ref = false;
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (!valid[i]) continue;
-    const Eigen::Vector3i c = voxel_coord(points[i], inv);
-    if (!voxel_coord_in_range(c)) {
+    // Range check in float before the integer cast (a huge finite coordinate
+    // would overflow int).
+    const Eigen::Array3f f = (points[i] * inv).array().floor();
+    if (!((f >= -static_cast<float>(kVoxelKeyBias)).all() && (f < static_cast<float>(kVoxelKeyBias)).all())) {
       ++skipped;
       continue;
     }
+    const Eigen::Vector3i c = f.cast<int>().matrix();
     if (!have_ref) {
       ref = points[i].cast<double>();
       have_ref = true;
