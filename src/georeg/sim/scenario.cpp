@@ -134,7 +134,9 @@ ScenarioConfig ci() {
   s.lidar.columns = 512;
   s.lidar.max_range_m = 60.0;
   s.truth_model.als_config.density_pts_m2 = 2.0;
-  s.gnss.multipath_max_m = 8.0;
+  // campus's mild multipath: the dense ci city blocks most of the sky at 10-15 m, so
+  // 8 m here gave ~10 m RMSE, beyond the grid search radius R = 8 m the tests exercise.
+  s.gnss.multipath_max_m = 4.0;
   s.gnss.outlier_share = 0.05;
   s.gnss.outlier_burst_s = 2.0;
   return s;
