@@ -44,12 +44,11 @@ VoxelFeatures compute_voxel_features(const std::vector<Eigen::Vector3f>& points,
   VoxelFeatures vf;
   vf.voxel_size_m = static_cast<float>(config.voxel_size_m);
   const float inv = 1.f / vf.voxel_size_m;
-  vf.hash = VoxelHash(points.size() / 4);
+  // A scan has about one voxel per 2-5 points; the hash grows when needed.
+  vf.hash = VoxelHash(points.size() / 2);
   vf.point_voxel.assign(points.size(), VoxelHash::kNone);
-  std::vector<Moments> own;
-  std::vector<Eigen::Vector3i> coords;
-  own.reserve(points.size() / 4);
-  coords.reserve(points.size() / 4);
+  std::vector<Voxel>& vox = vf.voxels;
+  vox.reserve(points.size() / 2);
   std::size_t skipped = 0;
   Eigen::Vector3d ref = Eigen::Vector3d::Zero();
   bool have_ref = false;
@@ -68,18 +67,17 @@ VoxelFeatures compute_voxel_features(const std::vector<Eigen::Vector3f>& points,
       have_ref = true;
     }
     const std::int32_t v = vf.hash.insert(voxel_key(c));
-    if (static_cast<std::size_t>(v) == own.size()) {
-      own.emplace_back();
-      coords.push_back(c);
+    if (static_cast<std::size_t>(v) == vox.size()) {
+      vox.emplace_back();
+      vox.back().coord = c;
     }
     vf.point_voxel[i] = v;
-    own[static_cast<std::size_t>(v)].add(points[i].cast<double>() - ref);
+    vox[static_cast<std::size_t>(v)].moments.add(points[i].cast<double>() - ref);
   }
   if (out_of_range) *out_of_range = skipped;
   vf.reference = ref;
 
-  const std::size_t nv = own.size();
-  vf.voxels.resize(nv);
+  const std::size_t nv = vox.size();
   vf.block.assign(nv * VoxelFeatures::kNeighbours, VoxelHash::kNone);
   const int r = config.neighbourhood_voxels;
   const double max_thick2 = config.max_thickness_m * config.max_thickness_m;
@@ -88,16 +86,14 @@ VoxelFeatures compute_voxel_features(const std::vector<Eigen::Vector3f>& points,
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 256), [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t v = range.begin(); v != range.end(); ++v) {
       Voxel& vx = vf.voxels[v];
-      vx.coord = coords[v];
-      vx.points = static_cast<std::int32_t>(own[v].n);
-      vx.mean = (ref + own[v].s / own[v].n).cast<float>();
-      vx.moments = own[v];
+      vx.points = static_cast<std::int32_t>(vx.moments.n);
+      vx.mean = (ref + vx.moments.s / vx.moments.n).cast<float>();
       std::int32_t* b = vf.block.data() + v * VoxelFeatures::kNeighbours;
       int k = 0;
       for (int dx = -1; dx <= 1; ++dx)
         for (int dy = -1; dy <= 1; ++dy)
           for (int dz = -1; dz <= 1; ++dz, ++k) {
-            const Eigen::Vector3i c = coords[v] + Eigen::Vector3i(dx, dy, dz);
+            const Eigen::Vector3i c = vx.coord + Eigen::Vector3i(dx, dy, dz);
             if (voxel_coord_in_range(c)) b[k] = vf.hash.find(voxel_key(c));
           }
     }
@@ -106,7 +102,7 @@ VoxelFeatures compute_voxel_features(const std::vector<Eigen::Vector3f>& points,
     for (std::size_t v = range.begin(); v != range.end(); ++v) {
       Voxel& vx = vf.voxels[v];
       Moments m;
-      for_each_neighbour(vf, v, r, [&](std::size_t j) { m.add(own[j]); });
+      for_each_neighbour(vf, v, r, [&](std::size_t j) { m.add(vox[j].moments); });
       vx.neighbourhood_points = static_cast<std::int32_t>(m.n);
       if (m.n < config.min_neighbourhood_points) continue;
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
@@ -119,10 +115,10 @@ VoxelFeatures compute_voxel_features(const std::vector<Eigen::Vector3f>& points,
       vx.thickness_ratio = l(1) > 0 ? static_cast<float>(std::sqrt(l(0) / l(1))) : 1.f;
       vx.width_ratio = l(2) > 0 ? static_cast<float>(std::sqrt(l(1) / l(2))) : 0.f;
       vx.planar = l(0) <= max_thick2 && l(0) <= max_ratio2 * l(1) && l(1) >= min_width2 * l(2) && l(2) > 0;
-      if (vx.planar || own[v].n < config.min_voxel_points) continue;
+      if (vx.planar || vx.moments.n < config.min_voxel_points) continue;
       // Second, finer scale: the voxel's own points. Near an edge or corner the
       // block spans both faces while the voxel itself may lie on one of them.
-      es.computeDirect(own[v].covariance());
+      es.computeDirect(vx.moments.covariance());
       const Eigen::Vector3d lo = es.eigenvalues().cwiseMax(0.0);
       if (lo(0) <= max_thick2 && lo(0) <= max_ratio2 * lo(1) && lo(1) >= min_width2 * lo(2) && lo(2) > 0) {
         Eigen::Vector3d no = es.eigenvectors().col(0);
