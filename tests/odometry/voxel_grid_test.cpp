@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <random>
+#include <set>
 
 namespace georeg::odometry {
 namespace {
@@ -29,6 +32,24 @@ TEST(VoxelGrid, CountMatchesOccupiedCellsOfAGrid) {
   for (int i = 0; i < 200; ++i)
     for (int j = 0; j < 200; ++j) pts.emplace_back(0.005f + 0.01f * i, 0.005f + 0.01f * j, 0.3f);
   EXPECT_EQ(voxel_downsample(pts, 0.25).size(), 64u);
+}
+
+TEST(VoxelGrid, SameAsAnOrderedSetOnManyRandomPoints) {
+  // Many points per voxel and many voxels (the hash table grows and probes).
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-20.0f, 20.0f);
+  std::vector<Eigen::Vector3f> pts(60000);
+  for (auto& p : pts) p = Eigen::Vector3f(u(rng), u(rng), 0.1f * u(rng));
+  for (double voxel : {0.25, 1.0, 2.0}) {
+    std::set<std::array<long long, 3>> seen;
+    std::vector<std::size_t> expected;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      std::array<long long, 3> c;
+      for (int a = 0; a < 3; ++a) c[a] = static_cast<long long>(std::floor(static_cast<double>(pts[i][a]) / voxel));
+      if (seen.insert(c).second) expected.push_back(i);
+    }
+    EXPECT_EQ(voxel_downsample_indices(pts, voxel), expected) << "voxel " << voxel;
+  }
 }
 
 }  // namespace
