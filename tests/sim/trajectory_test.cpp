@@ -231,5 +231,29 @@ TEST(TrajectoryGenerator, AutoRouteOverADynamicsLimitIsFlownSlower) {
   EXPECT_NEAR(g.truth.duration(), c.duration_s, c.knot_dt_s + 1e-9);
 }
 
+
+// Open terrain (a forest site flown above the crowns): every chord of the
+// planned loop is free, which once collapsed the loop to its start point.
+TEST(TrajectoryGenerator, AutoLoopOverOpenTerrainKeepsItsAnchors) {
+  FlightEnvironment env;
+  env.bounds = Eigen::AlignedBox2d(Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(300.0, 300.0));
+  env.ground_z = [](double, double) { return 0.0; };
+  env.top_z = [](double, double) { return 0.0; };
+  FlightConfig c = city_flight();
+  c.duration_s = 60.0;
+  c.height_agl_m = 28.0;
+  const GeneratedTrajectory g = generate_trajectory(c, env, 1, "test");
+  ASSERT_GE(g.route.points.size(), 3u);
+  // A real loop around the centre, not a shuttle along one line.
+  double r_min = 1e9, r_max = 0.0;
+  for (const auto& p : g.route.points) {
+    const double r = (p.head<2>() - env.bounds.center()).norm();
+    r_min = std::min(r_min, r);
+    r_max = std::max(r_max, r);
+  }
+  EXPECT_GT(r_min, 0.2 * 0.5 * 300.0 * c.loop_radius_fraction);
+  EXPECT_GT(g.check.path_length_m, 0.5 * c.cruise_speed_mps * c.duration_s);
+}
+
 }  // namespace
 }  // namespace georeg::sim

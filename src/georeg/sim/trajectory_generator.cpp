@@ -352,14 +352,19 @@ Route plan_auto_route(const FlightConfig& c, const FlightEnvironment& env, Rng& 
     throw InputError(source, InputError::field("flight.loop_radius_fraction"),
                      "the free space around the city centre is too small for a loop");
 
-  std::vector<Eigen::Vector2d> cells;
+  // Each leg (anchor to anchor) is simplified on its own so the anchors stay
+  // corners of the loop: simplifying the closed cell path as a whole collapses
+  // it to its start point in open terrain, where every chord is free.
+  std::vector<Eigen::Vector2d> loop;
   for (std::size_t k = 0; k < anchors.size(); ++k) {
     const std::size_t a = anchors[k], b = anchors[(k + 1) % anchors.size()];
     const auto leg = astar(g, comp, a, b, 2.0 * r_req, c.street_centre_weight);
-    for (std::size_t i = (k == 0 ? 0 : 1); i < leg.size(); ++i)
-      cells.push_back(g.centre(static_cast<int>(leg[i] % g.nx), static_cast<int>(leg[i] / g.nx)));
+    std::vector<Eigen::Vector2d> cells;
+    cells.reserve(leg.size());
+    for (const std::size_t i : leg) cells.push_back(g.centre(static_cast<int>(i % g.nx), static_cast<int>(i / g.nx)));
+    const std::vector<Eigen::Vector2d> part = simplify(g, cells, r_req);
+    for (std::size_t i = (k == 0 ? 0 : 1); i < part.size(); ++i) loop.push_back(part[i]);
   }
-  std::vector<Eigen::Vector2d> loop = simplify(g, cells, r_req);
   // Drop near-duplicates; the loop is closed (last == first).
   std::vector<Eigen::Vector2d> clean;
   for (const auto& p : loop)
