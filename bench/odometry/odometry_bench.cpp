@@ -1,9 +1,10 @@
 // Odometry stages on a synthetic 128 x 1024 scan (OS-0-128 1024x10 layout):
 // deskew, voxel filter, registration against the keyframe map, and a whole
 // LidarOdometry::process per scan of a synthetic flight.
-#include <memory>
 #include <benchmark/benchmark.h>
 
+#include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "georeg/odometry/deskew.h"
@@ -67,18 +68,34 @@ void BM_VoxelFilter(benchmark::State& state) {
 }
 BENCHMARK(BM_VoxelFilter)->Arg(10)->Arg(50)->Unit(benchmark::kMillisecond);
 
+// Configurations compared by BM_LidarOdometryProcess/<variant>.
+OdometryConfig variant_config(std::int64_t v) {
+  OdometryConfig c;
+  if (v == 1) c.registration.association.neighbourhood = surfel::Neighbourhood::kCells8;
+  if (v == 2) c.registration.cell_sizes_m = {1.0, 0.5};  // no 2 m level
+  if (v == 3) c.registration_voxel_m = 0.75;
+  if (v == 4) {
+    c.registration.association.neighbourhood = surfel::Neighbourhood::kCells8;
+    c.registration.cell_sizes_m = {1.0, 0.5};
+  }
+  return c;
+}
+
 // Whole odometry per scan: the first 10 scans warm the keyframe map up, then
-// every iteration processes the next scan (wrapping around re-creates the odometry).
+// every iteration processes the next scan (wrapping around re-creates the
+// odometry). Arg: 0 = defaults, 1 = cells8 association, 2 = levels 1/0.5 m,
+// 3 = 0.75 m registration voxels, 4 = 1 and 2.
 void BM_LidarOdometryProcess(benchmark::State& state) {
   const Setup& s = setup();
+  const OdometryConfig cfg = variant_config(state.range(0));
   std::size_t k = 0;
-  auto odo = std::make_unique<LidarOdometry>(OdometryConfig{}, s.T_bl, s.imu);
+  auto odo = std::make_unique<LidarOdometry>(cfg, s.T_bl, s.imu);
   for (; k < 10; ++k) odo->process(s.scans[k]);
   std::size_t iterations = 0;
   for (auto _ : state) {
     if (k == s.scans.size()) {
       state.PauseTiming();
-      odo = std::make_unique<LidarOdometry>(OdometryConfig{}, s.T_bl, s.imu);
+      odo = std::make_unique<LidarOdometry>(cfg, s.T_bl, s.imu);
       for (k = 0; k < 10; ++k) odo->process(s.scans[k]);
       state.ResumeTiming();
     }
@@ -88,7 +105,9 @@ void BM_LidarOdometryProcess(benchmark::State& state) {
   }
   state.counters["lm_iterations"] = benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kAvgIterations);
 }
-BENCHMARK(BM_LidarOdometryProcess)->Unit(benchmark::kMillisecond);
+// Process CPU time (TBB workers included): on the shared machine wall time
+// mostly measures the other jobs; CPU time per scan / 2 cores bounds the rate.
+BENCHMARK(BM_LidarOdometryProcess)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
 // Adding one scan to a local map (label filter, voxel filter, surfel accumulation).
 void BM_LocalMapAdd(benchmark::State& state) {
