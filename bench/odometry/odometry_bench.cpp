@@ -73,7 +73,7 @@ OdometryConfig variant_config(std::int64_t v) {
   OdometryConfig c;
   if (v == 1) c.registration.association.neighbourhood = surfel::Neighbourhood::kCells8;
   if (v == 2) c.registration.cell_sizes_m = {1.0, 0.5};  // no 2 m level
-  if (v == 3) c.registration_voxel_m = 0.75;
+  if (v == 3) c.registration_voxel_m = 0.5;  // the first default
   if (v == 4) {
     c.registration.association.neighbourhood = surfel::Neighbourhood::kCells8;
     c.registration.cell_sizes_m = {1.0, 0.5};
@@ -84,7 +84,7 @@ OdometryConfig variant_config(std::int64_t v) {
 // Whole odometry per scan: the first 10 scans warm the keyframe map up, then
 // every iteration processes the next scan (wrapping around re-creates the
 // odometry). Arg: 0 = defaults, 1 = cells8 association, 2 = levels 1/0.5 m,
-// 3 = 0.75 m registration voxels, 4 = 1 and 2.
+// 3 = 0.5 m registration voxels, 4 = 1 and 2.
 void BM_LidarOdometryProcess(benchmark::State& state) {
   const Setup& s = setup();
   const OdometryConfig cfg = variant_config(state.range(0));
