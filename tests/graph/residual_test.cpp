@@ -10,6 +10,7 @@
 
 #include "georeg/graph/cost_functors.h"
 #include "georeg/graph/knot_window.h"
+#include "georeg/graph/split_cost.h"
 #include "synthetic_flight.h"
 
 namespace georeg::graph {
@@ -68,6 +69,46 @@ double jacobian_error(const ceres::CostFunction& cost, std::vector<Block> blocks
       }
     }
   }
+  return worst;
+}
+
+/// Residual and ambient Jacobians of a cost (block `skip` passed as nullptr, i.e. constant).
+struct Evaluated {
+  std::vector<double> r;
+  std::vector<std::vector<double>> J;
+};
+Evaluated evaluate(const ceres::CostFunction& cost, const std::vector<Block>& blocks, int skip = -1) {
+  Evaluated e;
+  e.r.assign(static_cast<std::size_t>(cost.num_residuals()), 0.0);
+  std::vector<const double*> ptrs;
+  std::vector<double*> jp;
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    ptrs.push_back(blocks[i].x.data());
+    // Poisoned so a block the cost forgets to write shows up.
+    e.J.emplace_back(static_cast<std::size_t>(cost.num_residuals()) * blocks[i].x.size(), 1e300);
+  }
+  for (std::size_t i = 0; i < blocks.size(); ++i) jp.push_back(static_cast<int>(i) == skip ? nullptr : e.J[i].data());
+  EXPECT_TRUE(cost.Evaluate(ptrs.data(), e.r.data(), jp.data()));
+  return e;
+}
+
+/// Max relative difference of residuals and (non-skipped) Jacobians of two costs on the same blocks.
+double max_difference(const ceres::CostFunction& a, const ceres::CostFunction& b, const std::vector<Block>& blocks,
+                      int skip = -1) {
+  const Evaluated ea = evaluate(a, blocks), eb = evaluate(b, blocks, skip);
+  double worst = 0.0;
+  auto cmp = [&](double x, double y) { worst = std::max(worst, std::abs(x - y) / std::max(1.0, std::abs(x))); };
+  for (std::size_t r = 0; r < ea.r.size(); ++r) cmp(ea.r[r], eb.r[r]);
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    if (static_cast<int>(i) == skip) continue;
+    for (std::size_t k = 0; k < ea.J[i].size(); ++k) cmp(ea.J[i][k], eb.J[i][k]);
+  }
+  // Residual-only evaluation agrees too.
+  std::vector<const double*> ptrs;
+  for (const auto& bl : blocks) ptrs.push_back(bl.x.data());
+  std::vector<double> r(ea.r.size());
+  EXPECT_TRUE(b.Evaluate(ptrs.data(), r.data(), nullptr));
+  for (std::size_t k = 0; k < r.size(); ++k) cmp(ea.r[k], r[k]);
   return worst;
 }
 
@@ -201,6 +242,73 @@ TEST_F(ResidualTest, PriorsJacobianMatchFiniteDifferences) {
   walk.inv_sigma << 1, 2, 3, 4, 5, 6;
   std::unique_ptr<ceres::CostFunction> c3(make_cost<0, kBiasSize, kBiasSize>(walk));
   EXPECT_LT(jacobian_error(*c3, {{{1, 2, 3, 4, 5, 6}, false}, {{0, 1, 0, 1, 0, 1}, false}}), 1e-6);
+}
+
+// The split-Jacobian costs used by the graph (split_cost.h) give the same
+// residual and ambient Jacobian as plain AutoDiff over all knots, also with a
+// constant (nullptr) knot block, and match finite differences on the manifold.
+TEST_F(ResidualTest, SplitRelativeCostMatchesAutoDiff) {
+  for (const auto& [ta, tb] : {std::pair{0.22, 0.33}, std::pair{0.15, 0.78}, std::pair{0.41, 0.44}}) {
+    const KnotPair kp = knot_pair(knot_window(spline, ta), knot_window(spline, tb));
+    RelativePoseCost f;
+    f.slots_a = kp.slots_a;
+    f.slots_b = kp.slots_b;
+    f.u_a = kp.a.u;
+    f.u_b = kp.b.u;
+    f.T_meas_inv = (spline.pose(ta).inverse() * spline.pose(tb) *
+                    geometry::se3::exp(geometry::Vec6<double>(geometry::Vec6<double>::Constant(0.02))))
+                       .inverse();
+    f.sqrt_information = sqrt_info6;
+    std::unique_ptr<ceres::CostFunction> ad(make_pair_cost(f, kp.knots.size()));
+    std::unique_ptr<ceres::CostFunction> split(make_split_pair_cost(f, kp.knots.size()));
+    ASSERT_NE(split, nullptr);
+    ASSERT_EQ(split->parameter_block_sizes(), ad->parameter_block_sizes());
+    std::vector<Block> b;
+    for (std::size_t k : kp.knots) b.push_back(knot_block(knots[k]));
+    EXPECT_LT(max_difference(*ad, *split, b), 1e-10) << "t_a " << ta << " t_b " << tb;
+    EXPECT_LT(max_difference(*ad, *split, b, 1), 1e-10) << "constant block, t_a " << ta << " t_b " << tb;
+    EXPECT_LT(jacobian_error(*split, b), 1e-6);
+  }
+  RelativePoseCost f;
+  EXPECT_EQ(make_split_pair_cost(f, 3), nullptr);
+  EXPECT_EQ(make_split_pair_cost(f, 9), nullptr);
+}
+
+TEST_F(ResidualTest, SplitImuCostMatchesAutoDiff) {
+  std::vector<sensors::ImuSample> imu;
+  for (int i = 0; i <= 80; ++i) {
+    sensors::ImuSample s;
+    s.t = 0.15 + 0.005 * i;
+    s.gyro = Eigen::Vector3d(0.2, -0.1, 0.4) * std::cos(2.0 * s.t);
+    s.accel = Eigen::Vector3d(0.3, -0.4, 9.7) + Eigen::Vector3d(0.2, 0.3, -0.1) * std::sin(3.0 * s.t);
+    imu.push_back(s);
+  }
+  for (const auto& [ta, tb] : {std::pair{0.15, 0.55}, std::pair{0.15, 0.25}}) {
+    const sensors::ImuPreintegration p2 =
+        sensors::preintegrate(imu, ta, tb, Eigen::Vector3d(0.01, 0, 0), Eigen::Vector3d(0, 0.02, 0), {});
+    const KnotPair kp = knot_pair(knot_window(spline, ta), knot_window(spline, tb));
+    ImuCost f;
+    f.slots_a = kp.slots_a;
+    f.slots_b = kp.slots_b;
+    f.u_a = kp.a.u;
+    f.u_b = kp.b.u;
+    f.knot_dt = spline.dt();
+    f.bias_block = static_cast<int>(kp.knots.size());
+    f.preintegration = &p2;
+    Eigen::Matrix<double, 9, 9> A = Eigen::Matrix<double, 9, 9>::Random();
+    f.sqrt_information = A + 3.0 * Eigen::Matrix<double, 9, 9>::Identity();
+    std::unique_ptr<ceres::CostFunction> ad(make_pair_cost<kBiasSize>(f, kp.knots.size()));
+    std::unique_ptr<ceres::CostFunction> split(make_split_pair_cost(f, kp.knots.size()));
+    ASSERT_NE(split, nullptr);
+    ASSERT_EQ(split->parameter_block_sizes(), ad->parameter_block_sizes());
+    std::vector<Block> b;
+    for (std::size_t k : kp.knots) b.push_back(knot_block(knots[k]));
+    b.push_back({{0.02, -0.01, 0.005, 0.1, -0.05, 0.2}, false});
+    EXPECT_LT(max_difference(*ad, *split, b), 1e-10) << kp.knots.size() << " knots";
+    EXPECT_LT(max_difference(*ad, *split, b, 0), 1e-10) << "constant first knot";
+    EXPECT_LT(max_difference(*ad, *split, b, static_cast<int>(kp.knots.size())), 1e-10) << "constant bias";
+    EXPECT_LT(jacobian_error(*split, b), 1e-5);
+  }
 }
 
 // The residual is zero at the truth and grows with a perturbation: guards the sign/frame conventions.

@@ -81,15 +81,34 @@ struct RelativePoseCost {
   geometry::SE3d T_meas_inv;
   Eigen::Matrix<double, 6, 6> sqrt_information = Eigen::Matrix<double, 6, 6>::Identity();
 
+  // Split form (see split_cost.h): per-window outputs, then the residual of them.
+  static constexpr int kWindowSize = 7;  ///< T_X(t) as [qx qy qz qw x y z]
+  static constexpr int kExtraSize = 0;
+
+  /// T_X(t) at one window from its 4 knots.
   template <class T>
-  bool operator()(const T* const* p, T* residual) const {
-    const geometry::SE3<T> T_a = detail::pose_at(p, slots_a, u_a);
-    const geometry::SE3<T> T_b = detail::pose_at(p, slots_b, u_b);
+  bool window(const T* const k[4], double u, T* out) const {
+    geometry::spline_pose<T>(k, T(u)).to_array(out);
+    return true;
+  }
+  /// U Log(T_meas^-1 T_X(t_a)^-1 T_X(t_b)) from the two window outputs.
+  template <class T>
+  bool combine(const T* wa, const T* wb, const T* /*extra*/, T* residual) const {
+    const geometry::SE3<T> T_a = geometry::SE3<T>::from_array(wa);
+    const geometry::SE3<T> T_b = geometry::SE3<T>::from_array(wb);
     const geometry::Vec6<T> d =
         geometry::se3::log(geometry::SE3<T>(T_meas_inv.cast<T>() * T_a.inverse() * T_b));
     Eigen::Map<geometry::Vec6<T>> out(residual);
     out = sqrt_information.cast<T>() * d;
     return true;
+  }
+
+  template <class T>
+  bool operator()(const T* const* p, T* residual) const {
+    const T* ka[4] = {p[slots_a[0]], p[slots_a[1]], p[slots_a[2]], p[slots_a[3]]};
+    const T* kb[4] = {p[slots_b[0]], p[slots_b[1]], p[slots_b[2]], p[slots_b[3]]};
+    T wa[kWindowSize], wb[kWindowSize];
+    return window(ka, u_a, wa) && window(kb, u_b, wb) && combine<T>(wa, wb, nullptr, residual);
   }
 };
 
@@ -106,22 +125,37 @@ struct ImuCost {
   Eigen::Vector3d gravity = Eigen::Vector3d(0, 0, -9.80665);
   Eigen::Matrix<double, 9, 9> sqrt_information = Eigen::Matrix<double, 9, 9>::Identity();
 
+  // Split form (see split_cost.h): per-window outputs, then the residual of them.
+  static constexpr int kWindowSize = 10;  ///< [qx qy qz qw x y z vx vy vz]
+  static constexpr int kExtraSize = kBiasSize;
+
+  /// R, p and v = dp_X/dt at one window from its 4 knots.
+  template <class T>
+  bool window(const T* const k[4], double u, T* out) const {
+    geometry::spline_pose<T>(k, T(u)).to_array(out);
+    Eigen::Map<geometry::Vec3<T>>(out + 7) = geometry::spline_linear_velocity_world<T>(k, T(u), knot_dt);
+    return true;
+  }
+  /// U e_Delta from the two window outputs and the bias block.
+  template <class T>
+  bool combine(const T* wa, const T* wb, const T* b, T* residual) const {
+    const geometry::SE3<T> X_i = geometry::SE3<T>::from_array(wa);
+    const geometry::SE3<T> X_j = geometry::SE3<T>::from_array(wb);
+    const geometry::Vec3<T> v_i(wa[7], wa[8], wa[9]), v_j(wb[7], wb[8], wb[9]);
+    const geometry::Vec3<T> bg(b[0], b[1], b[2]), ba(b[3], b[4], b[5]);
+    const Eigen::Matrix<T, 9, 1> r =
+        preintegration->residual<T>(X_i.q, X_i.t, v_i, X_j.q, X_j.t, v_j, bg, ba, gravity);
+    Eigen::Map<Eigen::Matrix<T, 9, 1>> out(residual);
+    out = sqrt_information.cast<T>() * r;
+    return true;
+  }
+
   template <class T>
   bool operator()(const T* const* p, T* residual) const {
     const T* ka[4] = {p[slots_a[0]], p[slots_a[1]], p[slots_a[2]], p[slots_a[3]]};
     const T* kb[4] = {p[slots_b[0]], p[slots_b[1]], p[slots_b[2]], p[slots_b[3]]};
-    Eigen::Quaternion<T> R_i, R_j;
-    geometry::Vec3<T> p_i, p_j;
-    geometry::spline_pose<T>(ka, T(u_a), &R_i, &p_i);
-    geometry::spline_pose<T>(kb, T(u_b), &R_j, &p_j);
-    const geometry::Vec3<T> v_i = geometry::spline_linear_velocity_world<T>(ka, T(u_a), knot_dt);
-    const geometry::Vec3<T> v_j = geometry::spline_linear_velocity_world<T>(kb, T(u_b), knot_dt);
-    const T* b = p[bias_block];
-    const geometry::Vec3<T> bg(b[0], b[1], b[2]), ba(b[3], b[4], b[5]);
-    const Eigen::Matrix<T, 9, 1> r = preintegration->residual<T>(R_i, p_i, v_i, R_j, p_j, v_j, bg, ba, gravity);
-    Eigen::Map<Eigen::Matrix<T, 9, 1>> out(residual);
-    out = sqrt_information.cast<T>() * r;
-    return true;
+    T wa[kWindowSize], wb[kWindowSize];
+    return window(ka, u_a, wa) && window(kb, u_b, wb) && combine<T>(wa, wb, p[bias_block], residual);
   }
 };
 

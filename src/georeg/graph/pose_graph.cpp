@@ -14,6 +14,7 @@
 #include "georeg/graph/cost_functors.h"
 #include "georeg/graph/gnss_gate.h"
 #include "georeg/graph/knot_window.h"
+#include "georeg/graph/split_cost.h"
 #include "georeg/graph/sqrt_information.h"
 
 namespace georeg::graph {
@@ -151,7 +152,7 @@ GraphProblem build_problem(GraphState& state, const GraphInput& input, const Gra
       f.u_b = kp.b.u;
       f.T_meas_inv = r.T_rel.normalized().inverse();
       f.sqrt_information = U;
-      add(type, make_pair_cost(f, kp.knots.size()), huber, knot_ptrs(kp.knots));
+      add(type, make_split_pair_cost(f, kp.knots.size()), huber, knot_ptrs(kp.knots));
     }
   };
   add_relative(input.odometry, "odometry", ResidualType::kOdometry, config.huber.odometry);
@@ -192,7 +193,7 @@ GraphProblem build_problem(GraphState& state, const GraphInput& input, const Gra
       f.sqrt_information = U;
       std::vector<double*> blocks = knot_ptrs(kp.knots);
       blocks.push_back(state.biases[state.bias_index(m.t_from)].data());
-      add(ResidualType::kImu, make_pair_cost<kBiasSize>(f, kp.knots.size()), config.huber.imu, blocks);
+      add(ResidualType::kImu, make_split_pair_cost(f, kp.knots.size()), config.huber.imu, blocks);
     }
     // Bias random walk between segments: sigma = rw * sqrt(segment length).
     const double T_seg = config.imu.bias_segment_s;
