@@ -703,8 +703,9 @@ TrajectoryCheck check_trajectory(const TrueTrajectory& truth, const FlightConfig
 
 namespace {
 
-/// A speed, acceleration or jerk limit broken by the smoothed flight (an
-/// InputError like the others; auto routes retry slower, see below).
+/// A speed, acceleration, jerk or clearance limit broken by the smoothed flight
+/// (an InputError like the others; auto routes retry slower, see below: the
+/// smoothing window is a time, so a slower flight also cuts corners less).
 struct DynamicsViolation : InputError {
   using InputError::InputError;
 };
@@ -755,7 +756,7 @@ void enforce_limits(const TrueTrajectory& truth, const FlightConfig& c, const Fl
     if (env.clearance) {
       const double d = env.clearance(s.p_map, L.min_clearance_m);
       if (d < L.min_clearance_m)
-        throw InputError(source, where(t), "trajectory passes " + fmt(d) + " m from an obstacle" + at +
+        throw DynamicsViolation(source, where(t), "trajectory passes " + fmt(d) + " m from an obstacle" + at +
                                                "; needs flight.limits.min_clearance_m = " +
                                                fmt(L.min_clearance_m) + " m");
     }
@@ -905,8 +906,9 @@ GeneratedTrajectory generate_trajectory(const FlightConfig& c, const FlightEnvir
                                         const std::string& source) {
   // An auto route is planned with plan_accel_mps2 and cruise_speed_mps, but the
   // terrain following and height changes add vertical acceleration after the
-  // smoothing: when the result breaks a dynamics limit, the same route is flown
-  // slower (speed and planned acceleration x retry_slowdown), a few times.
+  // smoothing, and the smoothing cuts corners towards obstacles: when the result
+  // breaks a dynamics or clearance limit, the same route is flown slower (speed
+  // and planned acceleration x retry_slowdown), a few times.
   FlightConfig cur = c;
   for (int attempt = 0;; ++attempt) {
     try {

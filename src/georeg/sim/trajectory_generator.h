@@ -70,7 +70,7 @@ struct FlightLimits {
   double max_climb_mps = 1.5;       ///< vertical speed [m/s]
   double max_yaw_rate_dps = 40.0;   ///< yaw rate [deg/s]
   double min_clearance_m = 2.0;     ///< no obstacle closer than this to the body centre [m]
-  int retries = 4;                  ///< auto route breaking a speed/accel/jerk limit: tries flying it slower
+  int retries = 4;                  ///< auto route breaking a speed/accel/jerk/clearance limit: flies it slower
   double retry_slowdown = 0.85;     ///< factor on cruise speed and plan_accel_mps2 per retry
 };
 template <class V>
@@ -89,7 +89,7 @@ void describe(V& v, FlightLimits& c) {
           "smallest distance from the body centre to any obstacle (buildings, trees, clutter) [m]")
       .range(0.2, 50.0);
   v.field("retries", c.retries,
-          "auto route only: when the smoothed flight breaks a speed, acceleration or jerk limit, fly the same "
+          "auto route only: when the smoothed flight breaks a speed, acceleration, jerk or clearance limit, fly the same "
           "route slower up to this many times before giving up").range(0, 20);
   v.field("retry_slowdown", c.retry_slowdown, "factor on cruise_speed_mps and plan_accel_mps2 per retry")
       .range(0.3, 0.99);
