@@ -268,31 +268,8 @@ void RayCaster::cast(const Eigen::Vector3f* origins, const Eigen::Vector3f* dirs
 }
 
 RayCaster::Hit RayCaster::cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, float max_range) const {
-  const Impl& I = *impl_;
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  RTCRayHit rh;
-  rh.ray.org_x = origin.x();
-  rh.ray.org_y = origin.y();
-  rh.ray.org_z = origin.z();
-  rh.ray.dir_x = dir.x();
-  rh.ray.dir_y = dir.y();
-  rh.ray.dir_z = dir.z();
-  rh.ray.tnear = 0.0f;
-  rh.ray.tfar = max_range;
-  rh.ray.time = 0.0f;
-  rh.ray.mask = 0xffffffffu;
-  rh.ray.id = 0;
-  rh.ray.flags = 0;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(I.top, &ctx, &rh);
   Hit h;
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return h;
-  h.hit = true;
-  h.range = rh.ray.tfar;
-  I.decode(rh.hit.instID[0], rh.hit.geomID, rh.hit.primID, rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z, dir.x(), dir.y(),
-           dir.z(), &h);
+  cast(&origin, &dir, 1, max_range, &h);  // the batched path with one ray: one ray set-up and hit decoding
   return h;
 }
 
