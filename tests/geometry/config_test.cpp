@@ -7,31 +7,15 @@
 #include <set>
 #include <string>
 
+#include "common/config_recorder.h"
 #include "georeg/geometry/alignment.h"
 #include "georeg/geometry/b_spline.h"
 
 namespace georeg::geometry {
 namespace {
 
-struct RecordingVisitor {
-  std::string prefix;
-  std::map<std::string, std::string> docs;
-  std::set<const void*> addresses;
-  template <class T>
-  void field(const char* name, T& value, const char* doc) {
-    EXPECT_TRUE(docs.emplace(prefix + name, doc).second) << "duplicate " << name;
-    EXPECT_GT(std::string(doc).size(), 10u) << name;
-    addresses.insert(&value);
-  }
-  template <class S>
-  void section(const char* name, S& sub, const char* doc) {
-    EXPECT_GT(std::string(doc).size(), 5u);
-    const std::string saved = prefix;
-    prefix += std::string(name) + ".";
-    describe(*this, sub);
-    prefix = saved;
-  }
-};
+using testing::RecordingVisitor;
+
 
 TEST(GeometryConfig, SplineFitDescribesEveryField) {
   SplineFitConfig c;
