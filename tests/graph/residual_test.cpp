@@ -10,6 +10,7 @@
 
 #include "georeg/graph/cost_functors.h"
 #include "georeg/graph/knot_window.h"
+#include "georeg/graph/analytic_pair_cost.h"
 #include "georeg/graph/split_cost.h"
 #include "synthetic_flight.h"
 
@@ -104,6 +105,38 @@ double max_difference(const ceres::CostFunction& a, const ceres::CostFunction& b
     for (std::size_t k = 0; k < ea.J[i].size(); ++k) cmp(ea.J[i][k], eb.J[i][k]);
   }
   // Residual-only evaluation agrees too.
+  std::vector<const double*> ptrs;
+  for (const auto& bl : blocks) ptrs.push_back(bl.x.data());
+  std::vector<double> r(ea.r.size());
+  EXPECT_TRUE(b.Evaluate(ptrs.data(), r.data(), nullptr));
+  for (std::size_t k = 0; k < r.size(); ++k) cmp(ea.r[k], r[k]);
+  return worst;
+}
+
+/// Max relative difference of residuals and tangent Jacobians (ambient J x
+/// PlusJacobian) of two costs on the same blocks; block `skip` passed as nullptr to b.
+double max_tangent_difference(const ceres::CostFunction& a, const ceres::CostFunction& b,
+                              const std::vector<Block>& blocks, int skip = -1) {
+  const KnotManifold manifold{ceres::EigenQuaternionManifold{}, ceres::EuclideanManifold<3>{}};
+  const Evaluated ea = evaluate(a, blocks), eb = evaluate(b, blocks, skip);
+  const int m = a.num_residuals();
+  double worst = 0.0;
+  auto cmp = [&](double x, double y) { worst = std::max(worst, std::abs(x - y) / std::max(1.0, std::abs(x))); };
+  for (std::size_t r = 0; r < ea.r.size(); ++r) cmp(ea.r[r], eb.r[r]);
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    if (static_cast<int>(i) == skip) continue;
+    const int n = static_cast<int>(blocks[i].x.size());
+    using RM = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    Eigen::MatrixXd Ja = Eigen::Map<const RM>(ea.J[i].data(), m, n), Jb = Eigen::Map<const RM>(eb.J[i].data(), m, n);
+    if (blocks[i].is_pose) {
+      Eigen::Matrix<double, 7, 6, Eigen::RowMajor> pj;
+      manifold.PlusJacobian(blocks[i].x.data(), pj.data());
+      Ja = Ja * pj;
+      Jb = Jb * pj;
+    }
+    for (int r = 0; r < Ja.rows(); ++r)
+      for (int c = 0; c < Ja.cols(); ++c) cmp(Ja(r, c), Jb(r, c));
+  }
   std::vector<const double*> ptrs;
   for (const auto& bl : blocks) ptrs.push_back(bl.x.data());
   std::vector<double> r(ea.r.size());
@@ -268,8 +301,16 @@ TEST_F(ResidualTest, SplitRelativeCostMatchesAutoDiff) {
     EXPECT_LT(max_difference(*ad, *split, b), 1e-10) << "t_a " << ta << " t_b " << tb;
     EXPECT_LT(max_difference(*ad, *split, b, 1), 1e-10) << "constant block, t_a " << ta << " t_b " << tb;
     EXPECT_LT(jacobian_error(*split, b), 1e-6);
+    // Analytic windows (analytic_pair_cost.h): the same tangent Jacobians, and finite differences.
+    std::unique_ptr<ceres::CostFunction> an(make_analytic_pair_cost(f, kp.knots.size(), spline.dt()));
+    ASSERT_NE(an, nullptr);
+    ASSERT_EQ(an->parameter_block_sizes(), ad->parameter_block_sizes());
+    EXPECT_LT(max_tangent_difference(*ad, *an, b), 1e-9) << "t_a " << ta << " t_b " << tb;
+    EXPECT_LT(max_tangent_difference(*ad, *an, b, 1), 1e-9) << "constant block, t_a " << ta << " t_b " << tb;
+    EXPECT_LT(jacobian_error(*an, b), 1e-6);
   }
   RelativePoseCost f;
+  EXPECT_EQ(make_analytic_pair_cost(f, 3, 0.1), nullptr);
   EXPECT_EQ(make_split_pair_cost(f, 3), nullptr);
   EXPECT_EQ(make_split_pair_cost(f, 9), nullptr);
 }
@@ -308,6 +349,12 @@ TEST_F(ResidualTest, SplitImuCostMatchesAutoDiff) {
     EXPECT_LT(max_difference(*ad, *split, b, 0), 1e-10) << "constant first knot";
     EXPECT_LT(max_difference(*ad, *split, b, static_cast<int>(kp.knots.size())), 1e-10) << "constant bias";
     EXPECT_LT(jacobian_error(*split, b), 1e-5);
+    std::unique_ptr<ceres::CostFunction> an(make_analytic_pair_cost(f, kp.knots.size(), spline.dt()));
+    ASSERT_NE(an, nullptr);
+    EXPECT_LT(max_tangent_difference(*ad, *an, b), 1e-9) << kp.knots.size() << " knots";
+    EXPECT_LT(max_tangent_difference(*ad, *an, b, 0), 1e-9) << "constant first knot";
+    EXPECT_LT(max_tangent_difference(*ad, *an, b, static_cast<int>(kp.knots.size())), 1e-9) << "constant bias";
+    EXPECT_LT(jacobian_error(*an, b), 1e-5);
   }
 }
 

@@ -44,7 +44,8 @@ struct GnssConfig {
   double gate_m = 30.0;               ///< reject a fix farther than this from the prediction T_a p_X(t) [m]
   int regate_iterations = 1;          ///< re-gate all fixes against the optimised trajectory
                                       ///< and solve again while the accepted set changes
-  double weight_with_refined = 1.0;   ///< raw GNSS sigma x 1/sqrt(weight) when refined poses exist
+  double weight_with_refined = 0.01;  ///< raw GNSS sigma x 1/sqrt(weight) when refined poses exist
+                                      ///< (0.01: 10x sigma, raw GNSS only bridges gaps between refined poses)
 };
 template <class V>
 void describe(V& v, GnssConfig& c) {
@@ -60,7 +61,7 @@ void describe(V& v, GnssConfig& c) {
       .range(0, 100);
   v.field("weight_with_refined", c.weight_with_refined,
           "relative weight of raw GNSS when refined poses are present (1: unchanged, "
-          "small: raw GNSS stays in at low weight)").range(1e-12, 1.0);
+          "small: raw GNSS stays in at low weight; 0.01 = 10x its sigma)").range(1e-12, 1.0);
 }
 
 /// Refined GNSS poses (d_a).
@@ -134,6 +135,8 @@ struct SolverConfig {
   double gradient_tolerance = 1e-10;
   double parameter_tolerance = 1e-10;
   std::string linear_solver = "sparse_normal_cholesky";  ///< or "sparse_schur", "dense_qr"
+  bool analytic_jacobians = true;  ///< d_o / d_r / e_Delta windows: closed-form spline Jacobians
+                                   ///< (analytic_pair_cost.h) instead of per-window AutoDiff
 };
 template <class V>
 void describe(V& v, SolverConfig& c) {
@@ -143,6 +146,9 @@ void describe(V& v, SolverConfig& c) {
   v.field("gradient_tolerance", c.gradient_tolerance, "Ceres gradient tolerance").range(0.0, 1.0);
   v.field("parameter_tolerance", c.parameter_tolerance, "Ceres parameter tolerance").range(0.0, 1.0);
   v.field("linear_solver", c.linear_solver, "sparse_normal_cholesky, sparse_schur or dense_qr");
+  v.field("analytic_jacobians", c.analytic_jacobians,
+          "closed-form spline window Jacobians for d_o, d_r and e_Delta (false: AutoDiff per window; same "
+          "result, slower)");
 }
 
 struct GraphConfig {

@@ -11,6 +11,7 @@
 
 #include "georeg/common/error.h"
 #include "georeg/common/log.h"
+#include "georeg/graph/analytic_pair_cost.h"
 #include "georeg/graph/cost_functors.h"
 #include "georeg/graph/gnss_gate.h"
 #include "georeg/graph/knot_window.h"
@@ -152,7 +153,10 @@ GraphProblem build_problem(GraphState& state, const GraphInput& input, const Gra
       f.u_b = kp.b.u;
       f.T_meas_inv = r.T_rel.normalized().inverse();
       f.sqrt_information = U;
-      add(type, make_split_pair_cost(f, kp.knots.size()), huber, knot_ptrs(kp.knots));
+      ceres::CostFunction* cost = config.solver.analytic_jacobians
+                                      ? make_analytic_pair_cost(f, kp.knots.size(), spline.dt())
+                                      : make_split_pair_cost(f, kp.knots.size());
+      add(type, cost, huber, knot_ptrs(kp.knots));
     }
   };
   add_relative(input.odometry, "odometry", ResidualType::kOdometry, config.huber.odometry);
@@ -193,7 +197,10 @@ GraphProblem build_problem(GraphState& state, const GraphInput& input, const Gra
       f.sqrt_information = U;
       std::vector<double*> blocks = knot_ptrs(kp.knots);
       blocks.push_back(state.biases[state.bias_index(m.t_from)].data());
-      add(ResidualType::kImu, make_split_pair_cost(f, kp.knots.size()), config.huber.imu, blocks);
+      ceres::CostFunction* cost = config.solver.analytic_jacobians
+                                      ? make_analytic_pair_cost(f, kp.knots.size(), spline.dt())
+                                      : make_split_pair_cost(f, kp.knots.size());
+      add(ResidualType::kImu, cost, config.huber.imu, blocks);
     }
     // Bias random walk between segments: sigma = rw * sqrt(segment length).
     const double T_seg = config.imu.bias_segment_s;
