@@ -180,6 +180,9 @@ TEST(Simulator, MultipathIsLargerWhereTheTrueWorldBlocksTheSky) {
   // 7-12 m nearly every epoch is beyond multipath_full_fraction: no contrast.)
   s.flight.height_agl_m = 25.0;
   s.flight.height_variation_m = 5.0;
+  // Heights change freely between route points (the contrast this test needs).
+  s.flight.max_grade = 2.0;
+  s.flight.height_smoothing_m = 0.0;
   s.flight.duration_s = 60.0;
   s.gnss.outlier_share = 0.0;
   SimulateOptions opt;

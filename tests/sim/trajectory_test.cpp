@@ -255,5 +255,83 @@ TEST(TrajectoryGenerator, AutoLoopOverOpenTerrainKeepsItsAnchors) {
   EXPECT_GT(g.check.path_length_m, 0.5 * c.cruise_speed_mps * c.duration_s);
 }
 
+
+// A lamp post: a 0.1 m square pole of 9 m whose footprint falls between the
+// planner's cell centres, so top_z never sees it; the clearance function and
+// the world mesh do.
+struct LampPost {
+  Eigen::Vector2d xy;
+  double half = 0.05, height = 9.0;
+  Mesh mesh() const {
+    Mesh m;
+    const auto v = [&](double dx, double dy, double z) {
+      return Eigen::Vector3f(static_cast<float>(xy.x() + dx), static_cast<float>(xy.y() + dy), static_cast<float>(z));
+    };
+    const double h = half;
+    const double c[4][2] = {{-h, -h}, {h, -h}, {h, h}, {-h, h}};
+    for (int k = 0; k < 4; ++k) {
+      const auto* a = c[k];
+      const auto* b = c[(k + 1) % 4];
+      m.add_quad(v(a[0], a[1], 0.0), v(b[0], b[1], 0.0), v(b[0], b[1], height), v(a[0], a[1], height),
+                 sensors::Label::kOther);
+    }
+    return m;
+  }
+  double distance(const Eigen::Vector3d& p) const {
+    const Eigen::AlignedBox3d box(Eigen::Vector3d(xy.x() - half, xy.y() - half, 0.0),
+                                  Eigen::Vector3d(xy.x() + half, xy.y() + half, height));
+    return std::sqrt(box.squaredExteriorDistance(p));
+  }
+};
+
+TEST(TrajectoryGenerator, ThinObstaclesOfTheWorldMeshAreAvoided) {
+  FlightEnvironment env;
+  env.bounds = Eigen::AlignedBox2d(Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(300.0, 300.0));
+  env.ground_z = [](double, double) { return 0.0; };
+  env.top_z = [](double, double) { return 0.0; };
+  FlightConfig c = city_flight();
+  c.duration_s = 40.0;
+  c.hover_interval_s = 0.0;
+  // Where the open-terrain route goes, a post stands in the middle of its first leg,
+  // off the cell centres of the planner grid.
+  const GeneratedTrajectory free_flight = generate_trajectory(c, env, 3, "test");
+  ASSERT_GE(free_flight.route.points.size(), 3u);
+  LampPost post;
+  post.xy = 0.5 * (free_flight.route.points[0].head<2>() + free_flight.route.points[1].head<2>());
+  post.xy = (post.xy / c.plan_cell_m).array().floor().matrix() * c.plan_cell_m + Eigen::Vector2d(0.02, 0.03);
+  env.clearance = [&post](const Eigen::Vector3d& p, double r) { return std::min(r, post.distance(p)); };
+  // Seen only through the clearance check: the same route hits it.
+  EXPECT_THROW(generate_trajectory(c, env, 3, "test"), InputError);
+  // Through the world mesh the planner blocks its cell and keeps clear.
+  const Mesh mesh = post.mesh();
+  env.obstacle_mesh = &mesh;
+  const GeneratedTrajectory g = generate_trajectory(c, env, 3, "test");
+  EXPECT_GE(g.check.min_clearance_m, c.limits.min_clearance_m);
+  for (double t = g.truth.t_begin(); t <= g.truth.t_end(); t += 0.05)
+    ASSERT_GE(post.distance(g.truth.state(t).p_map), c.limits.min_clearance_m) << "t = " << t;
+}
+
+// Random heights per route point on short legs once made steep climbs that
+// reverse at the next point: vertical acceleration and jerk beyond the limits
+// however slowly the route was flown. The grade limit and the smoothing along
+// the path keep the limits without retries.
+TEST(TrajectoryGenerator, HeightChangesOnShortLegsStayWithinTheLimits) {
+  const auto city = grid_city();
+  FlightConfig c = city_flight();
+  c.duration_s = 100.0;
+  c.height_variation_m = 5.0;
+  c.loop_anchors = 24;  // many short legs
+  c.limits.retries = 0;
+  FlightConfig unsmoothed = c;
+  unsmoothed.max_grade = 2.0;
+  unsmoothed.height_smoothing_m = 0.0;
+  EXPECT_THROW(generate_trajectory(unsmoothed, city.environment(), 2, "test"), InputError);
+  const GeneratedTrajectory g = generate_trajectory(c, city.environment(), 2, "test");
+  EXPECT_LE(g.check.max_accel_mps2, c.limits.max_accel_mps2);
+  EXPECT_LE(g.check.max_jerk_mps3, c.limits.max_jerk_mps3);
+  // The heights still vary (not flattened to one level).
+  EXPECT_GT(g.check.max_height_agl_m - g.check.min_height_agl_m, 2.0);
+}
+
 }  // namespace
 }  // namespace georeg::sim

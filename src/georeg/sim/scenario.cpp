@@ -45,9 +45,14 @@ ScenarioConfig canyon() {
       "synthetic dense city with canyon streets; also flies the real NRW tile with --city";
   s.city = city_preset("canyon");
   s.world = world_preset("canyon");
-  s.flight.height_agl_m = 8.0;
-  s.flight.height_variation_m = 2.0;
-  s.flight.lap_height_step_m = 1.0;
+  // Between the 18-40 m facades of a 12 m canyon with 1.3 m balconies on both
+  // sides and street lamps (6-8 m, arms over the road): above the lamps plus
+  // min_clearance_m, and a small corner-cut margin so the street stays open to
+  // the planner (with 2 m the canyons were unreachable and the route skipped them).
+  s.flight.height_agl_m = 12.0;
+  s.flight.height_variation_m = 1.5;
+  s.flight.lap_height_step_m = 0.5;
+  s.flight.clearance_margin_m = 0.75;
   s.flight.cruise_speed_mps = 2.5;
   s.visit_canyon_streets = true;
   s.gnss.bias_horizontal_sigma_m = 1.5;

@@ -91,19 +91,6 @@ City make_city(const ScenarioConfig& s) {
   return generate_city(s.city, stream_seed(s.seed, "city"));
 }
 
-FlightEnvironment flight_environment(const City& city, const RayCaster& caster, bool visit_canyons) {
-  FlightEnvironment env;
-  const Eigen::Vector2d o = city.origin.head<2>();
-  env.bounds = Eigen::AlignedBox2d(city.bounds.min() - o, city.bounds.max() - o);
-  env.ground_z = [&caster](double x, double y) { return caster.ground_height(x, y); };
-  env.top_z = [&caster](double x, double y) { return caster.surface_height(x, y); };
-  env.clearance = [&caster](const Eigen::Vector3d& p, double r) { return caster.clearance(p, r); };
-  if (visit_canyons)
-    for (const Street& st : city.streets)
-      if (st.canyon)
-        for (double f : {0.3, 0.7}) env.visit_points.push_back((1.0 - f) * st.a + f * st.b - o);
-  return env;
-}
 
 io::DatasetInfo dataset_info(const ScenarioConfig& s, const City& city, const OusterBeams& beams) {
   io::DatasetInfo info;
@@ -132,6 +119,21 @@ io::DatasetInfo dataset_info(const ScenarioConfig& s, const City& city, const Ou
 }
 
 }  // namespace
+
+FlightEnvironment flight_environment(const City& city, const RayCaster& caster, bool visit_canyons) {
+  FlightEnvironment env;
+  const Eigen::Vector2d o = city.origin.head<2>();
+  env.bounds = Eigen::AlignedBox2d(city.bounds.min() - o, city.bounds.max() - o);
+  env.ground_z = [&caster](double x, double y) { return caster.ground_height(x, y); };
+  env.top_z = [&caster](double x, double y) { return caster.surface_height(x, y); };
+  env.clearance = [&caster](const Eigen::Vector3d& p, double r) { return caster.clearance(p, r); };
+  env.obstacle_mesh = &caster.world().mesh;
+  if (visit_canyons)
+    for (const Street& st : city.streets)
+      if (st.canyon)
+        for (double f : {0.3, 0.7}) env.visit_points.push_back((1.0 - f) * st.a + f * st.b - o);
+  return env;
+}
 
 SimulationSummary simulate(const ScenarioConfig& s, const SimulateOptions& opt) {
   const std::string source = "scenario " + s.name;
@@ -409,6 +411,25 @@ std::string summary_text(const SimulationSummary& s) {
                 s.gnss_max_multipath_m, 100.0 * s.outlier_share, 100.0 * s.dropout_share, s.dataset_bytes / 1e6,
                 s.bytes_per_flight_minute / 1e6, s.seconds_total, s.seconds_city, s.seconds_world,
                 s.seconds_trajectory, s.seconds_model_files, s.seconds_scans, s.seconds_sensors);
+  return buf;
+}
+
+std::string summary_markdown_header() {
+  return "| scenario | seed | city | flight [s] | path [m] | scans | points | raw GNSS RMSE h [m] (3D) | "
+         "RMSE h w/o outliers [m] | max offset h [m] | max multipath [m] | outlier share | drop-outs | "
+         "dataset [MB] (MB/min) | simulation [s] (scans) |\n"
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|";
+}
+
+std::string summary_markdown_row(const SimulationSummary& s) {
+  char buf[1024];
+  std::snprintf(buf, sizeof buf,
+                "| %s | %llu | %s | %.1f | %.0f | %zu | %.1f M | %.2f (%.2f) | %.2f | %.2f | %.2f | %.1f %% | %.1f %% | "
+                "%.0f (%.0f) | %.1f (%.1f) |",
+                s.scenario.c_str(), static_cast<unsigned long long>(s.seed), s.city.c_str(), s.flight_s,
+                s.path_length_m, s.scans, s.points / 1e6, s.gnss_rmse_h_m, s.gnss_rmse_3d_m, s.gnss_rmse_h_inliers_m,
+                s.gnss_max_offset_h_m, s.gnss_max_multipath_m, 100.0 * s.outlier_share, 100.0 * s.dropout_share,
+                s.dataset_bytes / 1e6, s.bytes_per_flight_minute / 1e6, s.seconds_total, s.seconds_scans);
   return buf;
 }
 

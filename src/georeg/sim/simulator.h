@@ -9,6 +9,7 @@
 #include <string>
 
 #include "georeg/sim/ouster_metadata.h"
+#include "georeg/sim/raycaster.h"
 #include "georeg/sim/scenario.h"
 
 namespace georeg::sim {
@@ -49,6 +50,12 @@ struct SimulationSummary {
 /// 27.67 mm beam origin offset and lidar-to-sensor transform).
 OusterBeams scenario_beams(const ScenarioConfig& s);
 
+/// What the trajectory generator knows of the true world (map frame): the
+/// city bounds, ground and top heights and clearance from the ray caster, the
+/// world mesh for thin obstacles, and (visit_canyons) two points on every
+/// canyon street. `caster` must outlive the result.
+FlightEnvironment flight_environment(const City& city, const RayCaster& caster, bool visit_canyons);
+
 /// Runs the scenario. Throws InputError for a bad scenario / impossible
 /// flight, std::runtime_error for unwritable output.
 SimulationSummary simulate(const ScenarioConfig& scenario, const SimulateOptions& options);
@@ -56,5 +63,9 @@ SimulationSummary simulate(const ScenarioConfig& scenario, const SimulateOptions
 std::string summary_json(const SimulationSummary& s);
 /// A few lines for the terminal.
 std::string summary_text(const SimulationSummary& s);
+/// One Markdown table row of the per-preset figures (issue 4's closing
+/// table) and the header (two lines) it belongs under.
+std::string summary_markdown_header();
+std::string summary_markdown_row(const SimulationSummary& s);
 
 }  // namespace georeg::sim

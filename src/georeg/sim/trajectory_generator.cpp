@@ -162,6 +162,49 @@ void distance_transform(FreeGrid& g, const std::vector<char>& blocked) {
   for (std::size_t i = 0; i < grid.size(); ++i) g.dist[i] = static_cast<float>(std::sqrt(grid[i]) * g.cell);
 }
 
+/// Blocks every cell that a triangle reaching higher than `max_obstacle`
+/// above the ground touches: its edges sampled at a quarter cell (vertical
+/// walls, poles, arms project to lines) and the cell centres inside its
+/// footprint (large roof or slab triangles).
+void block_mesh_cells(const FreeGrid& g, const Mesh& mesh, const FlightEnvironment& env, double max_obstacle,
+                      std::vector<char>& blocked) {
+  const auto mark = [&](const Eigen::Vector2d& p) {
+    const auto [ix, iy] = g.cell_of(p);
+    if (g.inside(ix, iy)) blocked[g.idx(ix, iy)] = 1;
+  };
+  for (const Eigen::Vector3i& tri : mesh.triangles) {
+    Eigen::Vector2d v[3];
+    bool high = false;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3f& q = mesh.vertices[static_cast<std::size_t>(tri[k])];
+      v[k] = q.head<2>().cast<double>();
+      high = high || q.z() - env.ground_z(v[k].x(), v[k].y()) > max_obstacle;
+    }
+    if (!high) continue;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector2d a = v[k], b = v[(k + 1) % 3];
+      const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / (0.25 * g.cell))));
+      for (int i = 0; i <= n; ++i) mark(a + (b - a) * (static_cast<double>(i) / n));
+    }
+    const double area2 = (v[1] - v[0]).x() * (v[2] - v[0]).y() - (v[1] - v[0]).y() * (v[2] - v[0]).x();
+    if (std::abs(area2) < g.cell * g.cell) continue;  // thin in plan view: the edges covered it
+    Eigen::AlignedBox2d box;
+    for (const auto& p : v) box.extend(p);
+    const auto [x0, y0] = g.cell_of(box.min());
+    const auto [x1, y1] = g.cell_of(box.max());
+    for (int iy = std::max(0, y0); iy <= std::min(g.ny - 1, y1); ++iy)
+      for (int ix = std::max(0, x0); ix <= std::min(g.nx - 1, x1); ++ix) {
+        const Eigen::Vector2d c = g.centre(ix, iy);
+        double w[3];
+        for (int k = 0; k < 3; ++k) {
+          const Eigen::Vector2d e = v[(k + 1) % 3] - v[k], d = c - v[k];
+          w[k] = (e.x() * d.y() - e.y() * d.x()) * area2;
+        }
+        if (w[0] >= 0.0 && w[1] >= 0.0 && w[2] >= 0.0) blocked[g.idx(ix, iy)] = 1;
+      }
+  }
+}
+
 FreeGrid build_free_grid(const FlightConfig& c, const FlightEnvironment& env, double fly_agl_min) {
   FreeGrid g;
   g.cell = c.plan_cell_m;
@@ -179,6 +222,7 @@ FreeGrid build_free_grid(const FlightConfig& c, const FlightEnvironment& env, do
       const double h = env.top_z(p.x(), p.y()) - env.ground_z(p.x(), p.y());
       blocked[g.idx(ix, iy)] = h > max_obstacle ? 1 : 0;
     }
+  if (env.obstacle_mesh) block_mesh_cells(g, *env.obstacle_mesh, env, max_obstacle, blocked);
   distance_transform(g, blocked);
   return g;
 }
@@ -404,6 +448,13 @@ Route plan_auto_route(const FlightConfig& c, const FlightEnvironment& env, Rng& 
   r.points.emplace_back(clean.front().x(), clean.front().y(), r.points.back().z());
   r.hover_s.push_back(0.0);
   r.waypoint_index.push_back(-1);
+  // A random height per route point on a short leg would be a steep climb
+  // that reverses at the next point (vertical acceleration and jerk beyond the
+  // limits after smoothing): heights change by at most max_grade per metre.
+  for (std::size_t i = 1; i < r.points.size(); ++i) {
+    const double dz = c.max_grade * (r.points[i].head<2>() - r.points[i - 1].head<2>()).norm();
+    r.points[i].z() = std::clamp(r.points[i].z(), r.points[i - 1].z() - dz, r.points[i - 1].z() + dz);
+  }
   spdlog::debug("sim: auto route: loop of {} points, {:.0f} m, {} laps", clean.size(), loop_len, laps);
   return r;
 }
@@ -470,6 +521,20 @@ struct PathSample {
   bool stop = false;     // speed must be 0 here
   int route_point = -1;  // route point index this sample belongs to (after it)
 };
+
+std::vector<double> box_filter(const std::vector<double>& x, int half) {
+  if (half <= 0 || x.empty()) return x;
+  const int n = static_cast<int>(x.size());
+  std::vector<double> prefix(n + 1, 0.0);
+  for (int i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + x[i];
+  std::vector<double> y(n);
+  for (int i = 0; i < n; ++i) {
+    // Edges: average of the available window, symmetric shrink (keeps a start at rest at rest).
+    const int h = std::min({half, i, n - 1 - i});
+    y[i] = (prefix[i + h + 1] - prefix[i - h]) / (2 * h + 1);
+  }
+  return y;
+}
 
 std::vector<PathSample> dense_path(const Route& r, const FlightConfig& c) {
   const auto& P = r.points;
@@ -561,6 +626,15 @@ std::vector<PathSample> dense_path(const Route& r, const FlightConfig& c) {
     const double f = s1 > s0 ? std::clamp((s.s - s0) / (s1 - s0), 0.0, 1.0) : 1.0;
     s.agl = (1.0 - f) * P[seg].z() + f * P[seg + 1].z();
   }
+  // Auto routes: the piecewise-linear height profile smoothed along the path,
+  // so the vertical speed changes gently at route points.
+  if (c.route == RouteMode::kAuto && c.height_smoothing_m > 0.0) {
+    std::vector<double> agl(out.size());
+    for (std::size_t j = 0; j < out.size(); ++j) agl[j] = out[j].agl;
+    const int h = static_cast<int>(std::round(0.25 * c.height_smoothing_m / kPathDs));
+    agl = box_filter(box_filter(agl, h), h);
+    for (std::size_t j = 0; j < out.size(); ++j) out[j].agl = agl[j];
+  }
   return out;
 }
 
@@ -645,19 +719,6 @@ PathPoint locate(const std::vector<PathSample>& path, const TimeLaw& L, double t
   return q;
 }
 
-std::vector<double> box_filter(const std::vector<double>& x, int half) {
-  if (half <= 0 || x.empty()) return x;
-  const int n = static_cast<int>(x.size());
-  std::vector<double> prefix(n + 1, 0.0);
-  for (int i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + x[i];
-  std::vector<double> y(n);
-  for (int i = 0; i < n; ++i) {
-    // Edges: average of the available window, symmetric shrink (keeps a start at rest at rest).
-    const int h = std::min({half, i, n - 1 - i});
-    y[i] = (prefix[i + h + 1] - prefix[i - h]) / (2 * h + 1);
-  }
-  return y;
-}
 
 }  // namespace
 

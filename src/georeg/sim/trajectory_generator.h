@@ -21,6 +21,7 @@
 
 #include "georeg/geometry/b_spline.h"
 #include "georeg/sensors/measurements.h"
+#include "georeg/sim/world.h"
 
 namespace georeg::sim {
 
@@ -141,6 +142,8 @@ struct FlightConfig {
   double plan_cell_m = 1.0;          ///< auto: grid cell of the route planner [m]
   double street_centre_weight = 2.0; ///< auto: planner cost for running close to obstacles (keeps to street centres)
   double clearance_margin_m = 2.0;   ///< auto: extra distance the route keeps beyond min_clearance_m (corner cuts) [m]
+  double max_grade = 0.15;           ///< auto: largest height change per metre between route points
+  double height_smoothing_m = 12.0;  ///< auto: height profile smoothed along the path over this length [m]
   double smoothing_window_s = 0.0;   ///< jerk smoothing window [s]; 0 = 4·plan_accel/max_jerk
   double knot_dt_s = 0.05;           ///< knot spacing of the true spline [s]
   double check_step_m = 0.25;        ///< clearance / height checks every this far along the path [m]
@@ -177,6 +180,12 @@ void describe(V& v, FlightConfig& c) {
   v.field("clearance_margin_m", c.clearance_margin_m,
           "auto: distance the planned route keeps beyond min_clearance_m (corner fillets cut in) [m]")
       .range(0.0, 50.0);
+  v.field("max_grade", c.max_grade,
+          "auto: largest height change per metre of path between route points (short legs get small steps)")
+      .range(0.0, 2.0);
+  v.field("height_smoothing_m", c.height_smoothing_m,
+          "auto: the height profile is smoothed along the path over this length (no vertical jerk at route "
+          "points) [m]; 0 = off").range(0.0, 200.0);
   v.field("smoothing_window_s", c.smoothing_window_s,
           "jerk-limiting moving-average window [s]; 0 = 4 plan_accel / max_jerk").range(0.0, 60.0);
   v.field("knot_dt_s", c.knot_dt_s, "knot spacing of the true B-spline [s]").range(0.005, 1.0);
@@ -200,6 +209,12 @@ struct FlightEnvironment {
   std::function<double(const Eigen::Vector3d& p, double radius)> clearance;
   /// Auto route: places the loop must pass (e.g. canyon streets), map frame.
   std::vector<Eigen::Vector2d> visit_points;
+  /// Optional: the true world's static triangles (map frame, World::mesh).
+  /// The auto planner also blocks every grid cell touched by a triangle that
+  /// reaches above the lowest flight height minus min_clearance_m: thin
+  /// obstacles that top_z, sampled at cell centres, misses (lamp posts and
+  /// their arms, sign poles, gaps between tree-crown clumps, balcony slabs).
+  const Mesh* obstacle_mesh = nullptr;
 };
 
 /// The route actually flown (before smoothing), for the summary and tests.
