@@ -17,7 +17,7 @@ struct SimulateArgs {
   std::string scenario, print, out, lidar_metadata;
   std::vector<std::string> city, dem, overrides;
   long long seed = -1;
-  bool list = false, no_scans = false;
+  bool list = false, no_scans = false, markdown_row = false, markdown_header = false;
 };
 }  // namespace
 
@@ -36,10 +36,17 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--lidar-metadata", args->lidar_metadata, "Ouster metadata JSON for the LiDAR beams");
   cmd->add_option("--set", args->overrides, "override a scenario field, e.g. --set flight.duration_s=60");
   cmd->add_flag("--no-scans", args->no_scans, "skip the LiDAR (IMU, attitude, GNSS and truth only)");
+  cmd->add_flag("--markdown-row", args->markdown_row,
+                "end with one Markdown table row of the figures (bench/sim/preset_table.sh collects them)");
+  cmd->add_flag("--markdown-header", args->markdown_header, "print the header of those table rows and exit");
   cmd->callback([args] {
     if (args->list) {
       for (const auto& name : sim::scenario_names())
         std::printf("%-16s %s\n", name.c_str(), sim::scenario_preset(name).description.c_str());
+      return;
+    }
+    if (args->markdown_header) {
+      std::puts(sim::summary_markdown_header().c_str());
       return;
     }
     if (!args->print.empty()) {
@@ -64,6 +71,7 @@ void add_simulate_command(CLI::App& app) {
     const sim::SimulationSummary summary = sim::simulate(s, opt);
     std::fputs(sim::summary_text(summary).c_str(), stdout);
     std::printf("  written     %s (summary: %s/simulation_summary.json)\n", args->out.c_str(), args->out.c_str());
+    if (args->markdown_row) std::puts(sim::summary_markdown_row(summary).c_str());
   });
 }
 
