@@ -1,0 +1,205 @@
+#include "georeg/georef/refine.h"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "georeg/georef/slippage.h"
+#include "georeg/io/csv.h"
+
+namespace georeg::georef {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+io::RefinedGnssRow rejected_row(double t, std::string reason) {
+  io::RefinedGnssRow r;  // NaN pose, scores and kappas: nothing was computed
+  r.t = t;
+  r.accepted = false;
+  r.reason = std::move(reason);
+  return r;
+}
+
+bool has_surfels(const surfel::SurfelMap& m) {
+  for (std::size_t l = 0; l < m.num_levels(); ++l)
+    if (!m.surfels(l).empty()) return true;
+  return false;
+}
+
+}  // namespace
+
+std::vector<MapFix> gnss_to_map_fixes(const std::vector<sensors::GnssFix>& fixes, const geo::GeoConverter& conv,
+                                      const Eigen::Vector3d& origin, const Eigen::Vector3d& lever,
+                                      const std::vector<sensors::AttitudeSample>& attitude, double max_gap_s) {
+  std::vector<MapFix> out;
+  out.reserve(fixes.size());
+  for (const sensors::GnssFix& f : fixes) {
+    if (f.status == sensors::GnssStatus::kNoFix) continue;
+    MapFix m;
+    m.t = f.t;
+    m.p = conv.to_world(f.lat_deg, f.lon_deg, f.alt_m) - origin;
+    const Eigen::Matrix3d R_map_enu = rot_z(conv.meridian_convergence(f.lat_deg, f.lon_deg));
+    if (lever.squaredNorm() > 0.0) {
+      const auto q = interpolate_attitude(attitude, f.t, max_gap_s);
+      // Without attitude the body is taken as level (the lever arm is mostly vertical on UAVs).
+      const Eigen::Matrix3d R_map_body = q ? Eigen::Matrix3d(R_map_enu * q->toRotationMatrix()) : R_map_enu;
+      m.p -= R_map_body * lever;
+    }
+    m.var = (R_map_enu * f.cov_m2.asDiagonal() * R_map_enu.transpose()).diagonal();
+    if (!m.p.allFinite()) continue;  // PROJ could not convert this fix
+    out.push_back(m);
+  }
+  return out;
+}
+
+LocalMapRefinement refine_local_map(const odometry::LocalMap& W, const RefineInputs& in, const RefineConfig& cfg,
+                                    bool debug) {
+  LocalMapRefinement out;
+  const double t_ref = W.t_ref;
+  if (!in.model_surfels || !in.height_map || in.height_map->empty()) {
+    out.row = rejected_row(t_ref, "no model (surfel map / height map missing)");
+    return out;
+  }
+  // Empty after the semantic filter: nothing to register.
+  if (!has_surfels(W.surfels) || W.num_points() == 0) {
+    out.row = rejected_row(t_ref, "empty filtered local map (no ground or building points)");
+    return out;
+  }
+  // [P] III-C: horizontal position from GNSS at the reference time.
+  std::string why;
+  const auto p_gnss = interpolate_fix(in.fixes, t_ref, cfg.initial_pose, &why);
+  if (!p_gnss) {
+    out.row = rejected_row(t_ref, "no GNSS within the local map's window: " + why);
+    return out;
+  }
+  // [P] III-C: orientation from the IMU / magnetometer attitude.
+  const auto q_enu_body = interpolate_attitude(in.attitude, t_ref, cfg.max_attitude_gap_s);
+  if (!q_enu_body) {
+    out.row = rejected_row(t_ref, "no attitude within " + std::to_string(cfg.max_attitude_gap_s) + " s of t_ref");
+    return out;
+  }
+  const Eigen::Matrix3d R_map_body = rot_z(in.meridian_convergence_rad) * q_enu_body->toRotationMatrix();
+  // The odom frame is gravity-aligned: keep only the yaw of R_map_odom.
+  const bool search_yaw = cfg.grid.yaw_search == YawSearch::kOn ||
+                          (cfg.grid.yaw_search == YawSearch::kAuto && !in.has_magnetometer);
+  GridSearchConfig grid = cfg.grid;
+  double yaw_map_odom = yaw_of(R_map_body * W.T_odom_body_ref.linear().transpose());
+  if (search_yaw && cfg.track_yaw && in.tracked_yaw_map_odom) {
+    yaw_map_odom = *in.tracked_yaw_map_odom;
+    grid.yaw_range_deg = cfg.tracked_yaw_range_deg;
+    grid.yaw_step_deg = cfg.tracked_yaw_step_deg;
+    out.yaw_tracked = true;
+  }
+  const Eigen::Matrix3d R_map_odom = rot_z(yaw_map_odom);
+  Eigen::Isometry3d T_map_odom = Eigen::Isometry3d::Identity();
+  T_map_odom.linear() = R_map_odom;
+  T_map_odom.translation() = *p_gnss - R_map_odom * W.T_odom_body_ref.translation();
+
+  // [P] III-C: "initialize the height from the model's height map".
+  if (cfg.initial_pose.height_source == HeightSource::kModel) {
+    std::vector<Eigen::Vector3d> ground;
+    ground.reserve(W.ground_points_odom.size());
+    for (const auto& p : W.ground_points_odom) ground.push_back(T_map_odom * p.cast<double>());
+    if (const auto dz = ground_height_offset(*in.height_map, ground, cfg.initial_pose.min_ground_points)) {
+      T_map_odom.translation().z() += *dz;
+      out.height_from_model = true;
+    }
+  }
+  out.T_map_body_init = T_map_odom * W.T_odom_body_ref;
+
+  // Scans for s_W, voxel filtered once ([P] III-D), and the extent check.
+  LocalMapInput local;
+  local.surfels = &W.surfels;
+  local.T_map_local_init = T_map_odom;
+  local.center_local = W.center_odom;
+  local.search_yaw = search_yaw && grid.yaw_range_deg > 0.0;
+  std::size_t n_points = 0, n_on_model = 0;
+  for (const auto& s : W.scans) {
+    ScanRays rays;
+    rays.origin = s.origin_odom;
+    rays.points = voxel_filter(s.points_odom, cfg.plausibility.voxel_m);
+    for (const auto& p : rays.points) {
+      const Eigen::Vector3d q = T_map_odom * p.cast<double>();
+      ++n_points;
+      n_on_model += std::isnan(in.height_map->height_at(q.x(), q.y())) ? 0 : 1;
+    }
+    local.scans.push_back(std::move(rays));
+  }
+  if (n_points == 0) {
+    out.row = rejected_row(t_ref, "empty filtered local map (no scan points)");
+    return out;
+  }
+  const double inside = double(n_on_model) / double(n_points);
+  if (inside < cfg.min_points_in_model) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "local map outside the model's extent (%.0f %% of its points on the model, need %.0f %%)",
+                  100.0 * inside, 100.0 * cfg.min_points_in_model);
+    out.row = rejected_row(t_ref, buf);
+    return out;
+  }
+
+  RefinementResult r =
+      refine_local_map(*in.model_surfels, *in.height_map, local, grid, cfg.plausibility, cfg.acceptance);
+  out.searched = true;
+  out.n_unique = r.n_unique;
+  out.T_map_odom = r.T_ref;
+  io::RefinedGnssRow& row = out.row;
+  row.t = t_ref;
+  row.accepted = r.accepted;
+  row.reason = r.reason;
+  row.n_hypotheses = static_cast<long long>(r.n_hypotheses);
+  row.search_ms = r.search_ms;
+  if (!r.hypotheses.empty()) {  // a converged pose exists (also for rejected rows: for plotting)
+    const Eigen::Isometry3d T_map_body = r.T_ref * W.T_odom_body_ref;
+    row.p_world = T_map_body.translation() + in.origin;
+    row.q_world_body = Eigen::Quaterniond(T_map_body.linear()).normalized();
+    row.score = r.score;
+    row.kappa_local = r.kappa_local;
+    row.kappa_model = r.kappa_model;
+  }
+  if (debug) {
+    for (std::size_t i = 0; i < r.hypotheses.size(); ++i) {
+      const Hypothesis& h = r.hypotheses[i];
+      HypothesisRecord rec;
+      rec.local_map = W.id;
+      rec.t_ref = t_ref;
+      rec.offset = h.offset;
+      rec.p_world_init = (h.T_init * W.T_odom_body_ref).translation() + in.origin;
+      const Eigen::Isometry3d T = h.registration.T_model_scene * W.T_odom_body_ref;
+      rec.p_world = T.translation() + in.origin;
+      rec.yaw_rad = yaw_of(T.linear());
+      rec.s_W = h.plausibility.s_W;
+      if (i == 0) {
+        rec.kappa_local = r.kappa_local;
+        rec.kappa_model = r.kappa_model;
+      } else {
+        const SlippageResult s = slippage(*in.model_surfels, W.surfels, h.registration.T_model_scene,
+                                          cfg.grid.registration.association, cfg.acceptance.slippage);
+        rec.kappa_local = s.kappa_local;
+        rec.kappa_model = s.kappa_model;
+      }
+      rec.merged = h.merged;
+      rec.best = i == 0;
+      rec.accepted = i == 0 && r.accepted;
+      out.hypotheses.push_back(rec);
+    }
+  }
+  return out;
+}
+
+void write_hypotheses_csv(const std::string& path, const std::vector<HypothesisRecord>& records) {
+  io::CsvWriter w(path, {"local_map", "t_ref", "dx", "dy", "dyaw_deg", "x_init", "y_init", "x", "y", "z", "yaw_deg",
+                         "s_W", "kappa_local", "kappa_model", "merged", "best", "accepted"});
+  for (const HypothesisRecord& r : records) {
+    w.add_int(static_cast<long long>(r.local_map)).add_time(r.t_ref);
+    w.add(r.offset.x()).add(r.offset.y()).add(r.offset.z() * kRadToDeg);
+    w.add(r.p_world_init.x()).add(r.p_world_init.y());
+    w.add(r.p_world.x()).add(r.p_world.y()).add(r.p_world.z()).add(r.yaw_rad * kRadToDeg);
+    w.add(r.s_W).add(r.kappa_local).add(r.kappa_model);
+    w.add_int(r.merged).add_int(r.best ? 1 : 0).add_int(r.accepted ? 1 : 0);
+    w.end_row();
+  }
+  w.close();
+}
+
+}  // namespace georeg::georef

@@ -1,0 +1,148 @@
+#pragma once
+// The georeferencing stage over a whole flight ([P] III-C, III-D): for every
+// local map W of the odometry, initial pose from GNSS + attitude (+ height
+// from the model's height map), grid search with registration against the
+// model surfel map, plausibility s_W, slippage κ in both directions, and the
+// accept / reject decision -> one refined_gnss.csv row (io/refined_gnss.h).
+//
+//   T_map_body(t_ref)   = [R_map_body | p_map_body]       initial pose      [P] III-C
+//       R_map_body      = Rz(γ) · R_enu_body(attitude.csv at t_ref)   (γ: meridian convergence)
+//       p_map_body      = GNSS (antenna − R_map_body · lever arm) interpolated at t_ref
+//   T_map_odom,init     = yaw-only(R_map_body · R_odom_body⁻¹), p_map_body − R · p_odom_body
+//   height (default)    : shift T_map_odom,init so the ground points of W lie on the
+//                         model's height map (median offset)                   [P] III-C
+//   grid search         : grid_search.h (hypotheses in parallel, merged, s_W, κ)
+//   T_ref (map frame)   = T_map_odom,refined · T_odom_body(t_ref)
+//
+// Bad input never crashes and never yields a pose: a local map with no
+// surfels (empty after the semantic filter), with no usable GNSS fix or
+// attitude near t_ref, or lying outside the model's extent at its initial
+// pose gives a rejected row with the reason and NaN pose.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "georeg/geo/converter.h"
+#include "georeg/georef/grid_search.h"
+#include "georeg/georef/initial_pose.h"
+#include "georeg/georef/plausibility.h"
+#include "georeg/io/refined_gnss.h"
+#include "georeg/model/height_map.h"
+#include "georeg/odometry/local_map.h"
+#include "georeg/odometry/run_odometry.h"
+#include "georeg/sensors/measurements.h"
+#include "georeg/surfel/surfel_map.h"
+
+namespace georeg::georef {
+
+/// Everything `georeg refine --config FILE.yaml` reads for this stage.
+struct RefineConfig {
+  InitialPoseConfig initial_pose;
+  GridSearchConfig grid;
+  PlausibilityConfig plausibility;
+  AcceptanceConfig acceptance;
+  geo::GeoConfig geo;                  ///< GNSS lat/lon/h -> world CRS
+  double max_attitude_gap_s = 1.0;     ///< interpolate attitude.csv only across gaps up to this [s]
+  double min_points_in_model = 0.5;    ///< fraction of W's points that must fall on the model's height map
+  /// Without magnetometer: once a local map is accepted, later ones start from
+  /// its yaw of T_map_odom (the odometry's yaw drift is ~0.001 deg/m) and
+  /// search only yaw offsets within +-tracked_yaw_range_deg instead of the
+  /// full yaw range ([P] III-C searches yaw; this keeps it to the first maps).
+  bool track_yaw = true;
+  double tracked_yaw_range_deg = 0.0;  ///< 0 = no yaw offsets once tracked (the registration refines yaw)
+  double tracked_yaw_step_deg = 5.0;
+};
+template <class V>
+void describe(V& v, RefineConfig& c) {
+  v.section("initial_pose", c.initial_pose, "initial pose of a local map from GNSS + attitude ([P] III-C)");
+  v.section("grid", c.grid, "grid search over the horizontal offset (and yaw without magnetometer) ([P] III-C)");
+  v.section("plausibility", c.plausibility, "plausibility score s_W on the model height map ([P] III-D)");
+  v.section("acceptance", c.acceptance, "accept T_ref when s_W > gamma and both kappa < tau ([P] III-D)");
+  v.section("geo", c.geo, "GNSS coordinates -> world CRS (PROJ)");
+  v.field("max_attitude_gap_s", c.max_attitude_gap_s,
+          "interpolate the attitude only across gaps up to this; else the local map is rejected [s]")
+      .range(0.0, 3600.0);
+  v.field("track_yaw", c.track_yaw,
+          "without magnetometer: after the first accepted local map, start later ones from its yaw and search "
+          "only +-tracked_yaw_range_deg");
+  v.field("tracked_yaw_range_deg", c.tracked_yaw_range_deg,
+          "yaw offsets in [-range, range) around the tracked yaw [deg] (0 = none)").range(0.0, 180.0);
+  v.field("tracked_yaw_step_deg", c.tracked_yaw_step_deg, "step of the tracked yaw offsets [deg]").range(0.1, 360.0);
+  v.field("min_points_in_model", c.min_points_in_model,
+          "at its initial pose at least this fraction of the local map's points must lie on filled "
+          "cells of the model height map; else rejected as outside the model's extent")
+      .range(0.0, 1.0);
+}
+
+/// Everything `georeg refine --config FILE.yaml` reads: the odometry that
+/// makes the local maps, and this stage.
+struct RefineRunConfig {
+  odometry::OdometryRunConfig odometry;
+  RefineConfig refine;
+};
+template <class V>
+void describe(V& v, RefineRunConfig& c) {
+  v.section("odometry", c.odometry, "odometry and local maps (as georeg odometry; local map surfel levels follow the model)");
+  v.section("refine", c.refine, "georeferencing of each local map ([P] III-C, III-D)");
+}
+
+/// GNSS fixes in the model's map frame (world − origin), as body positions:
+/// the antenna lever arm is removed with the attitude (the body taken as
+/// level when there is no attitude within max_attitude_gap_s). No-fix rows
+/// are skipped. Throws what GeoConverter throws for unusable coordinates.
+std::vector<MapFix> gnss_to_map_fixes(const std::vector<sensors::GnssFix>& fixes, const geo::GeoConverter& converter,
+                                      const Eigen::Vector3d& origin, const Eigen::Vector3d& lever_arm_body,
+                                      const std::vector<sensors::AttitudeSample>& attitude, double max_attitude_gap_s);
+
+/// What the stage needs besides the local maps (all map frame = world − model origin).
+struct RefineInputs {
+  const surfel::SurfelMap* model_surfels = nullptr;
+  const model::HeightMap* height_map = nullptr;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< model map origin in the world CRS
+  std::vector<MapFix> fixes;                         ///< gnss_to_map_fixes, sorted by t
+  std::vector<sensors::AttitudeSample> attitude;     ///< attitude.csv (body -> ENU)
+  double meridian_convergence_rad = 0.0;             ///< γ: R_map_enu = Rz(γ)
+  bool has_magnetometer = true;                      ///< false: the yaw is searched too (YawSearch::kAuto)
+  /// Yaw of T_map_odom of the last accepted local map (RefineConfig::track_yaw;
+  /// the caller updates it from LocalMapRefinement::T_map_odom). Used only when yaw is searched.
+  std::optional<double> tracked_yaw_map_odom;
+};
+
+/// One hypothesis for plotting (--debug-hypotheses).
+struct HypothesisRecord {
+  std::size_t local_map = 0;
+  double t_ref = 0.0;
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();   ///< dx, dy [m], dyaw [rad]
+  Eigen::Vector3d p_world_init = Eigen::Vector3d::Zero();       ///< body at t_ref, initial (offset applied)
+  Eigen::Vector3d p_world = Eigen::Vector3d::Zero();            ///< body at t_ref, converged
+  double yaw_rad = 0.0;                               ///< converged body yaw (map frame)
+  double s_W = 0.0, kappa_local = 0.0, kappa_model = 0.0;
+  int merged = 1;                                     ///< hypotheses that converged here
+  bool best = false, accepted = false;
+};
+
+struct LocalMapRefinement {
+  io::RefinedGnssRow row;
+  Eigen::Isometry3d T_map_body_init = Eigen::Isometry3d::Identity();  ///< initial pose (valid when searched)
+  Eigen::Isometry3d T_map_odom = Eigen::Isometry3d::Identity();       ///< refined odom -> map (valid when searched)
+  bool yaw_tracked = false;                   ///< started from RefineInputs::tracked_yaw_map_odom
+  bool searched = false;                      ///< the grid search ran
+  std::size_t n_unique = 0;                   ///< distinct converged hypotheses
+  bool height_from_model = false;             ///< initial height from the ground points on the height map
+  std::vector<HypothesisRecord> hypotheses;   ///< filled when requested
+};
+
+/// Refines one local map (odom frame). `debug`: also κ of every distinct
+/// hypothesis and the records for plotting.
+LocalMapRefinement refine_local_map(const odometry::LocalMap& local_map, const RefineInputs& inputs,
+                                    const RefineConfig& config, bool debug = false);
+
+/// Writes the per-hypothesis records as CSV (local_map, t_ref, dx, dy, dyaw_deg,
+/// init x y, x y z, yaw_deg, s_W, kappa_local, kappa_model, merged, best, accepted).
+void write_hypotheses_csv(const std::string& path, const std::vector<HypothesisRecord>& records);
+
+}  // namespace georeg::georef

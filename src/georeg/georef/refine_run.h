@@ -1,0 +1,41 @@
+#pragma once
+// `georeg refine` over a dataset folder: odometry (or OUT/odometry.tum
+// reused), every local map refined against the model as it closes
+// (refine.h), OUT/refined_gnss.csv (+ OUT/refine_hypotheses.csv on request).
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "georeg/georef/refine.h"
+#include "georeg/io/dataset.h"
+#include "georeg/model/model_builder.h"
+#include "georeg/odometry/run_odometry.h"
+
+namespace georeg::georef {
+
+struct RefineRunOptions {
+  bool debug_hypotheses = false;  ///< also write OUT/refine_hypotheses.csv
+  bool rerun_odometry = false;    ///< run the odometry even when OUT/odometry.tum exists
+  std::size_t max_scans = 0;      ///< only the first N scans (0 = all)
+  bool quiet = false;             ///< no progress line
+};
+
+struct RefineRunSummary {
+  std::vector<io::RefinedGnssRow> rows;
+  std::size_t accepted = 0;
+  bool reused_odometry = false;          ///< local maps rebuilt from OUT/odometry.tum
+  odometry::RunSummary odometry;
+  double median_search_ms = 0.0;         ///< over local maps whose search ran
+  std::vector<std::string> files;        ///< written
+};
+
+/// Runs the stage; writes into out_dir (created). The model's surfel levels
+/// replace config.odometry.local_maps.surfels.cell_sizes_m (local maps must
+/// share them). Throws InputError for unreadable inputs.
+RefineRunSummary run_refine(const io::Dataset& dataset, const model::BuiltModel& model, RefineRunConfig config,
+                            const std::string& out_dir, const RefineRunOptions& options = {});
+
+/// A few lines for the terminal: counts, acceptance, rejection reasons, timing.
+std::string refine_summary_text(const RefineRunSummary& summary);
+
+}  // namespace georeg::georef
