@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cstring>
 #include <sstream>
+#include <stdexcept>
 #include <Eigen/Eigenvalues>
 
 #include "georeg/common/error.h"
@@ -364,6 +365,86 @@ TEST(SurfelMap, SerialisationRoundTripIsExact) {
   EXPECT_FALSE(a.empty());
 }
 
+TEST(SurfelMap, MapWrittenWithoutCellsLoadsReadOnlyWithTheSameSurfelsAndQueries) {
+  SurfelMap m = random_map(8, 5000);
+  m.finalize();
+  std::stringstream full, lean;
+  m.serialize(full);
+  m.serialize(lean, SurfelMap::CellData::kDrop);
+  EXPECT_LT(lean.str().size(), full.str().size());  // the accumulators are gone
+  const SurfelMap back = SurfelMap::deserialize(lean, "lean.surfels");
+  EXPECT_TRUE(back.read_only());
+  EXPECT_FALSE(SurfelMap::deserialize(full, "full.surfels").read_only());
+  EXPECT_EQ(back.num_points(), m.num_points());
+  for (std::size_t l = 0; l < m.num_levels(); ++l) {
+    ASSERT_EQ(back.surfels(l).size(), m.surfels(l).size());
+    EXPECT_EQ(back.num_cells(l), m.surfels(l).size());  // cells with a surfel
+    for (std::size_t i = 0; i < m.surfels(l).size(); ++i) {
+      EXPECT_EQ(back.surfel_cell(l, i), m.surfel_cell(l, i));
+      EXPECT_EQ(back.surfels(l)[i].mean, m.surfels(l)[i].mean);
+      EXPECT_EQ(back.surfels(l)[i].cov_reg, m.surfels(l)[i].cov_reg);
+      EXPECT_EQ(back.find(l, m.surfel_cell(l, i)), static_cast<std::int64_t>(i));
+    }
+    for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.3, 0.4, 0.0), Eigen::Vector3d(-4.2, 3.1, 0.5)}) {
+      std::vector<std::uint32_t> a, b;
+      m.neighbours(l, p, a);
+      back.neighbours(l, p, b);
+      EXPECT_EQ(a, b);
+    }
+  }
+  // Written again (either way), it is the same lean map.
+  std::stringstream again;
+  back.serialize(again);
+  EXPECT_EQ(again.str(), lean.str());
+  SurfelMap w = back;
+  EXPECT_THROW(w.add(Eigen::Vector3d(0.1, 0.2, 0.3)), std::logic_error);
+  EXPECT_THROW(w.add(std::vector<Eigen::Vector3d>{{0.1, 0.2, 0.3}}, Eigen::Isometry3d::Identity()), std::logic_error);
+  w.clear();  // a cleared map is an empty writable one
+  EXPECT_FALSE(w.read_only());
+  w.add(Eigen::Vector3d(0.1, 0.2, 0.3));
+  EXPECT_EQ(w.num_points(), 1u);
+}
+
+TEST(SurfelMap, LeanStreamsWithDuplicateOrCorruptSurfelsAreInputErrors) {
+  SurfelMapConfig cfg;
+  cfg.cell_sizes_m = {1.0};
+  cfg.min_points = 3;
+  SurfelMap m(cfg);
+  for (int i = 0; i < 20; ++i) m.add(Eigen::Vector3d(0.1 + 0.04 * i, 0.2 + 0.03 * (i % 5), 0.5 + 0.01 * (i % 3)));
+  for (int i = 0; i < 20; ++i) m.add(Eigen::Vector3d(3.1 + 0.04 * i, 0.2 + 0.03 * (i % 5), 0.5 + 0.01 * (i % 3)));
+  m.finalize();
+  ASSERT_EQ(m.surfels(0).size(), 2u);
+  std::stringstream ss;
+  m.serialize(ss, SurfelMap::CellData::kDrop);
+  const std::string bytes = ss.str();
+  // Layout: 8 magic, 4 version, 4 levels, 8 cell size, 4 min_points, 8 + 8 floors, 8 + 8 counts,
+  // then 1 flag, 8 surfel count, per surfel 8 key + fields.
+  const std::size_t first = 8 + 4 + 4 + 8 + 4 + 16 + 16 + 1 + 8;
+  const std::size_t record = 8 + 28 * 8 + 4;
+  ASSERT_EQ(bytes.size(), first + 2 * record);
+  auto refused_at = [](const std::string& b) -> std::string {
+    std::istringstream in(b);
+    try {
+      SurfelMap::deserialize(in, "lean.surfels");
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.source(), "lean.surfels");
+      return e.where() + ": " + e.message();
+    }
+    return "accepted";
+  };
+  std::string dup = bytes;
+  std::memcpy(dup.data() + first + record, dup.data() + first, 8);  // second surfel claims the first one's cell
+  EXPECT_NE(refused_at(dup).find("two surfels for one cell"), std::string::npos) << refused_at(dup);
+  std::string nan = bytes;
+  const double q = std::numeric_limits<double>::quiet_NaN();
+  std::memcpy(nan.data() + first + record + 8 + 3 * 8, &q, 8);  // the second surfel's covariance
+  EXPECT_EQ(refused_at(nan), "byte " + std::to_string(first + record + 8 + 3 * 8) +
+                                 ": expected a finite surfel covariance");
+  std::string flag = bytes;
+  flag[first - 9] = 7;
+  EXPECT_NE(refused_at(flag).find("cell data flag"), std::string::npos);
+}
+
 TEST(SurfelMap, TruncatedOrCorruptStreamsAreInputErrors) {
   SurfelMap m = random_map(7, 300);
   m.finalize();
@@ -402,15 +483,15 @@ TEST(SurfelMap, TruncatedOrCorruptStreamsAreInputErrors) {
   std::memcpy(&bad[16], &neg, sizeof(neg));  // first cell size
   expect_refused(bad, "a negative cell size");
   // Header: magic 8, version 4, levels 4, 2 cell sizes 16, min_points 4,
-  // 2 doubles 16, 2 counts 16 = 68; then level 0: cell count (8), cells
-  // (key 8, n 4, dirty 1, Σd 24, Σddᵀ 48).
+  // 2 doubles 16, 2 counts 16 = 68; then level 0: cell data flag (1), cell
+  // count (8), cells (key 8, n 4, dirty 1, Σd 24, Σddᵀ 48).
   bad = bytes;
   const double nan = std::nan("");
-  std::memcpy(&bad[76 + 8 + 4 + 1], &nan, sizeof(nan));
+  std::memcpy(&bad[77 + 8 + 4 + 1], &nan, sizeof(nan));
   expect_refused(bad, "a NaN accumulator");
   bad = bytes;
   const std::uint64_t huge = ~std::uint64_t{0};
-  std::memcpy(&bad[68], &huge, sizeof(huge));  // cell count of level 0
+  std::memcpy(&bad[69], &huge, sizeof(huge));  // cell count of level 0
   expect_refused(bad, "a huge cell count");
 }
 }  // namespace

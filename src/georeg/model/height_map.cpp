@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "georeg/common/error.h"
+#include "georeg/common/huge_pages.h"
 #include "georeg/model/dem.h"
 
 namespace georeg::model {
@@ -47,7 +48,9 @@ Poly clip(const Poly& in, int axis, double bound, double sign) {
 HeightMap::HeightMap(double x_min, double y_min, double cell_m, int nx, int ny)
     : x_min_(x_min), y_min_(y_min), cell_(cell_m), nx_(nx), ny_(ny) {
   if (!(cell_m > 0.0) || nx < 0 || ny < 0) throw std::invalid_argument("HeightMap: cell size must be > 0, sizes >= 0");
-  h_.assign(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny), std::numeric_limits<float>::quiet_NaN());
+  const std::size_t n = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
+  reserve_huge(h_, n);  // a 1 km² tile at 0.25 m is 64 MiB
+  h_.assign(n, std::numeric_limits<float>::quiet_NaN());
 }
 
 HeightMap HeightMap::covering(double x_min, double y_min, double x_max, double y_max, double cell_m,

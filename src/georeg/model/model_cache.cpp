@@ -259,7 +259,8 @@ void save_model_cache(const std::string& path, const BuiltModel& m) {
   put(o, static_cast<std::int32_t>(h.nx()));
   put(o, static_cast<std::int32_t>(h.ny()));
   o.write(reinterpret_cast<const char*>(h.data().data()), static_cast<std::streamsize>(h.data().size() * sizeof(float)));
-  m.surfels.serialize(o);
+  // The model is only registered against: its surfels, not the cell accumulators (read-only on load).
+  m.surfels.serialize(o, surfel::SurfelMap::CellData::kDrop);
   o.write(kEnd, sizeof kEnd);
   o.flush();
   if (!o) throw std::runtime_error("writing the model cache " + path + " failed");

@@ -7,7 +7,7 @@
 //     object as model.json)
 //   | f64 origin[3] | f64 bounds_map min[3] max[3]
 //   | height map: f64 x_min, y_min, cell | i32 nx, ny | f32 heights[nx·ny] (NaN = empty)
-//   | surfel map (surfel::SurfelMap::serialize)
+//   | surfel map (surfel::SurfelMap::serialize, CellData::kDrop: loads read-only)
 //   | "GEOREGND" (8 bytes)
 // A different format version, a foreign file or a truncated one is an
 // InputError naming the file and the byte offset / field.
@@ -19,7 +19,7 @@
 
 namespace georeg::model {
 
-inline constexpr std::uint32_t kModelCacheVersion = 1;
+inline constexpr std::uint32_t kModelCacheVersion = 2;  ///< 2: surfel map without cell accumulators
 inline constexpr const char* kModelCacheFileName = "model.georeg";
 
 /// Writes the cache (the sample cloud is not part of it).

@@ -9,9 +9,12 @@
 #include <cmath>
 #include <cstring>
 #include <istream>
+#include <optional>
 #include <ostream>
+#include <stdexcept>
 
 #include "georeg/common/error.h"
+#include "georeg/common/huge_pages.h"
 
 namespace georeg::surfel {
 namespace {
@@ -167,12 +170,16 @@ struct SurfelMap::Level {
 
   /// Room for n cells without regrowing (deserialisation knows the count).
   void reserve_cells(std::size_t n) {
-    cell_key.reserve(n);
-    acc.reserve(n);
-    surfel_of_cell.reserve(n);
+    reserve_huge(cell_key, n);
+    reserve_huge(acc, n);
+    reserve_huge(surfel_of_cell, n);
     std::size_t capacity = keys.size();
     while (2 * (n + 1) > capacity) capacity *= 2;
-    if (capacity != keys.size()) rehash(capacity);
+    if (capacity != keys.size()) {
+      reserve_huge(keys, capacity);
+      reserve_huge(vals, capacity);
+      rehash(capacity);
+    }
   }
 
   std::int64_t lookup(std::uint64_t key) const {
@@ -349,7 +356,16 @@ bool usable(const Eigen::Vector3d& p, double limit) {
 }
 }  // namespace
 
+namespace {
+void require_writable(bool read_only) {
+  if (read_only)
+    throw std::logic_error("SurfelMap: this map was loaded without its cell accumulators (a model cache) and is "
+                           "read-only; points cannot be added");
+}
+}  // namespace
+
 void SurfelMap::add(const Eigen::Vector3d& p_map) {
+  require_writable(read_only_);
   if (!usable(p_map, coordinate_limit(config_))) {
     ++num_skipped_;
     return;
@@ -376,6 +392,7 @@ std::vector<Eigen::Vector3d> transform_valid(const std::vector<P>& pts, const Ei
 }  // namespace
 
 void SurfelMap::add(const std::vector<Eigen::Vector3f>& pts, const Eigen::Isometry3d& T_map_cloud) {
+  require_writable(read_only_);
   const auto q = transform_valid(pts, T_map_cloud, coordinate_limit(config_), num_skipped_);
   tbb::parallel_for(std::size_t{0}, levels_.size(), [&](std::size_t l) {
     for (const auto& p : q) levels_[l].add(p);
@@ -384,6 +401,7 @@ void SurfelMap::add(const std::vector<Eigen::Vector3f>& pts, const Eigen::Isomet
 }
 
 void SurfelMap::add(const std::vector<Eigen::Vector3d>& pts, const Eigen::Isometry3d& T_map_cloud) {
+  require_writable(read_only_);
   const auto q = transform_valid(pts, T_map_cloud, coordinate_limit(config_), num_skipped_);
   tbb::parallel_for(std::size_t{0}, levels_.size(), [&](std::size_t l) {
     for (const auto& p : q) levels_[l].add(p);
@@ -398,6 +416,7 @@ void SurfelMap::finalize() {
 void SurfelMap::clear() {
   for (Level& l : levels_) l = Level(l.cell);
   num_points_ = num_skipped_ = 0;
+  read_only_ = false;
 }
 
 std::size_t SurfelMap::num_levels() const { return levels_.size(); }
@@ -448,7 +467,14 @@ std::size_t SurfelMap::memory_bytes() const {
 namespace {
 static_assert(std::endian::native == std::endian::little, "serialisation assumes little-endian");
 constexpr char kMagic[8] = {'G', 'R', 'S', 'U', 'R', 'F', 'E', 'L'};
-constexpr std::uint32_t kVersion = 1;
+// Version 2: a per-level flag says whether the cell accumulators follow; without
+// them a surfel record names its cell by key instead of cell index.
+constexpr std::uint32_t kVersion = 2;
+// Record sizes: cell = key u64, count u32, dirty u8, Σd 3 f64, Σddᵀ 6 f64;
+// surfel fields = mean 3, cov 9, cov_reg 9, normal 3, eigenvalues 3, planarity 1 (f64), count u32.
+constexpr std::size_t kCellBytes = 8 + 4 + 1 + 9 * 8;
+constexpr int kSurfelDoubles = 3 + 9 + 9 + 3 + 3 + 1;
+constexpr std::size_t kSurfelFieldBytes = kSurfelDoubles * 8 + 4;
 constexpr std::uint32_t kMaxLevels = 64;
 
 template <class T>
@@ -508,6 +534,15 @@ class Reader {
     for (int i = 0; i < n; ++i)
       if (!std::isfinite(dst[i])) fail(std::string("expected a finite ") + what, at + i * sizeof(double));
   }
+  /// The next n bytes as one contiguous block (n ≤ the block size), consumed.
+  const char* view(std::size_t n, const char* what) {
+    if (buf_.size() - head_ < n && !refill_keeping(n))
+      fail(std::string("truncated: expected ") + what + " (" + std::to_string(n) + " bytes)");
+    const char* p = buf_.data() + head_;
+    head_ += n;
+    pos_ += n;
+    return p;
+  }
   std::uint64_t pos() const { return pos_; }
   /// Gives the bytes read ahead into the buffer back to the stream.
   void unread() {
@@ -520,13 +555,23 @@ class Reader {
   }
 
  private:
+  static constexpr std::size_t kBlock = 1 << 20;
   bool refill() {
-    constexpr std::size_t kBlock = 1 << 20;
     buf_.resize(kBlock);
     in_.read(buf_.data(), static_cast<std::streamsize>(kBlock));
     buf_.resize(static_cast<std::size_t>(in_.gcount()));
     head_ = 0;
     return !buf_.empty();
+  }
+  // Moves the unread bytes to the front and reads until at least n are buffered.
+  bool refill_keeping(std::size_t n) {
+    const std::size_t left = buf_.size() - head_;
+    std::memmove(buf_.data(), buf_.data() + head_, left);
+    buf_.resize(std::max(kBlock, n));
+    in_.read(buf_.data() + left, static_cast<std::streamsize>(buf_.size() - left));
+    buf_.resize(left + static_cast<std::size_t>(in_.gcount()));
+    head_ = 0;
+    return buf_.size() >= n;
   }
   std::istream& in_;
   const std::string& source_;
@@ -536,7 +581,9 @@ class Reader {
 };
 }  // namespace
 
-void SurfelMap::serialize(std::ostream& o) const {
+void SurfelMap::serialize(std::ostream& o, CellData cells) const {
+  // A read-only map has no accumulators left to write.
+  const bool keep = cells == CellData::kKeep && !read_only_;
   o.write(kMagic, sizeof(kMagic));
   put(o, kVersion);
   put(o, static_cast<std::uint32_t>(levels_.size()));
@@ -547,23 +594,64 @@ void SurfelMap::serialize(std::ostream& o) const {
   put(o, num_points_);
   put(o, num_skipped_);
   for (const Level& l : levels_) {
-    put(o, static_cast<std::uint64_t>(l.cell_key.size()));
-    for (std::size_t i = 0; i < l.cell_key.size(); ++i) {
-      const Accum& a = l.acc[i];
-      put(o, l.cell_key[i]);
-      put(o, a.n);
-      put(o, static_cast<std::uint8_t>(a.dirty ? 1 : 0));
-      o.write(reinterpret_cast<const char*>(a.s), sizeof(a.s));
-      o.write(reinterpret_cast<const char*>(a.ss), sizeof(a.ss));
+    put(o, static_cast<std::uint8_t>(keep ? 1 : 0));
+    if (keep) {
+      put(o, static_cast<std::uint64_t>(l.cell_key.size()));
+      for (std::size_t i = 0; i < l.cell_key.size(); ++i) {
+        const Accum& a = l.acc[i];
+        put(o, l.cell_key[i]);
+        put(o, a.n);
+        put(o, static_cast<std::uint8_t>(a.dirty ? 1 : 0));
+        o.write(reinterpret_cast<const char*>(a.s), sizeof(a.s));
+        o.write(reinterpret_cast<const char*>(a.ss), sizeof(a.ss));
+      }
     }
     put(o, static_cast<std::uint64_t>(l.surfels.size()));
     for (std::size_t i = 0; i < l.surfels.size(); ++i) {
-      put(o, l.cell_of_surfel[i]);
+      if (keep)
+        put(o, l.cell_of_surfel[i]);
+      else
+        put(o, l.cell_key[l.cell_of_surfel[i]]);
       put_surfel(o, l.surfels[i]);
     }
   }
   if (!o) throw std::runtime_error("SurfelMap::serialize: write failed");
 }
+
+namespace {
+template <class T>
+T load(const char* p) {
+  T v;
+  std::memcpy(&v, p, sizeof(T));
+  return v;
+}
+// Surfel fields from one record (layout of put_surfel); false when a double is not finite.
+bool parse_surfel(const char* p, Surfel& s, int& bad_double) {
+  double d[kSurfelDoubles];
+  std::memcpy(d, p, sizeof(d));
+  for (int k = 0; k < kSurfelDoubles; ++k)
+    if (!std::isfinite(d[k])) {
+      bad_double = k;
+      return false;
+    }
+  std::memcpy(s.mean.data(), d, 3 * sizeof(double));
+  std::memcpy(s.cov.data(), d + 3, 9 * sizeof(double));
+  std::memcpy(s.cov_reg.data(), d + 12, 9 * sizeof(double));
+  std::memcpy(s.normal.data(), d + 21, 3 * sizeof(double));
+  std::memcpy(s.eigenvalues.data(), d + 24, 3 * sizeof(double));
+  s.planarity = d[27];
+  s.count = load<std::uint32_t>(p + kSurfelDoubles * sizeof(double));
+  return true;
+}
+const char* surfel_field_name(int k) {
+  if (k < 3) return "surfel mean";
+  if (k < 12) return "surfel covariance";
+  if (k < 21) return "surfel regularised covariance";
+  if (k < 24) return "surfel normal";
+  if (k < 27) return "surfel eigenvalues";
+  return "surfel planarity";
+}
+}  // namespace
 
 SurfelMap SurfelMap::deserialize(std::istream& in, const std::string& source) {
   // Bytes from here to the end of the stream (-1 when it cannot tell).
@@ -575,6 +663,15 @@ SurfelMap SurfelMap::deserialize(std::istream& in, const std::string& source) {
     if (end != std::streampos(-1) && in) stream_left = static_cast<std::int64_t>(end - here);
     in.clear();
   }
+  // A count the rest of the stream cannot hold is a corrupt file, not a reason to reserve gigabytes.
+  auto check_count = [&](Reader& r, std::uint64_t n, std::size_t record_bytes, const char* what, std::uint64_t at) {
+    if (n >= std::numeric_limits<std::uint32_t>::max()) r.fail(std::string("implausible ") + what + " count", at);
+    if (stream_left >= 0 && n > static_cast<std::uint64_t>(stream_left) / record_bytes)
+      r.fail("truncated: " + std::to_string(n) + " " + what + "s announced, the remaining " +
+                 std::to_string(stream_left) + " bytes hold at most " +
+                 std::to_string(static_cast<std::uint64_t>(stream_left) / record_bytes),
+             at);
+  };
   Reader r(in, source);
   char magic[8];
   r.raw(magic, sizeof(magic), "magic 'GRSURFEL'");
@@ -604,69 +701,89 @@ SurfelMap SurfelMap::deserialize(std::istream& in, const std::string& source) {
   SurfelMap m(cfg);
   m.num_points_ = r.get<std::uint64_t>("point count");
   m.num_skipped_ = r.get<std::uint64_t>("skipped count");
+  std::optional<bool> keep_all;
   for (Level& l : m.levels_) {
-    const std::uint64_t at_nc = r.pos();
-    const auto nc = r.get<std::uint64_t>("cell count");
-    if (nc >= std::numeric_limits<std::uint32_t>::max()) r.fail("implausible cell count", at_nc);
-    // Every cell record takes kCellBytes: a count the rest of the stream cannot hold is a corrupt file, not
-    // a reason to reserve gigabytes. Otherwise reserve it all at once (no regrowing, no rehashing).
-    constexpr std::uint64_t kCellBytes = 8 + 4 + 1 + 9 * 8;
-    if (stream_left >= 0 && nc > static_cast<std::uint64_t>(stream_left) / kCellBytes)
-      r.fail("truncated: " + std::to_string(nc) + " cells announced, the remaining " +
-                 std::to_string(stream_left) + " bytes hold at most " +
-                 std::to_string(static_cast<std::uint64_t>(stream_left) / kCellBytes),
-             at_nc);
-    l.reserve_cells(stream_left >= 0 ? nc : std::min<std::uint64_t>(nc, 1u << 20));
-    for (std::uint64_t i = 0; i < nc; ++i) {
-      const std::uint64_t at_cell = r.pos();
-      const auto key = r.get<std::uint64_t>("cell key");
-      if (key >> 63) r.fail("expected a cell key < 2^63", at_cell);
-      const std::size_t before = l.cell_key.size();
-      const std::uint32_t ci = l.insert_cell(key);
-      if (l.cell_key.size() == before) r.fail("duplicate cell key", at_cell);
-      Accum& a = l.acc[ci];
-      a.n = r.get<std::uint32_t>("cell point count");
-      const auto dirty = r.get<std::uint8_t>("cell dirty flag");
-      if (dirty > 1) r.fail("expected dirty flag 0 or 1", r.pos() - 1);
-      r.finite_n(a.s, 3, "cell sum");
-      r.finite_n(a.ss, 6, "cell sum of squares");
-      if (dirty) {
-        a.dirty = 1;
-        l.dirty_cells.push_back(ci);
+    const std::uint64_t at_flag = r.pos();
+    const auto flag = r.get<std::uint8_t>("cell data flag");
+    if (flag > 1) r.fail("expected cell data flag 0 or 1", at_flag);
+    const bool keep = flag == 1;
+    if (keep_all && *keep_all != keep) r.fail("cell data flag differs between levels", at_flag);
+    keep_all = keep;
+    std::uint64_t nc = 0;
+    if (keep) {
+      const std::uint64_t at_nc = r.pos();
+      nc = r.get<std::uint64_t>("cell count");
+      check_count(r, nc, kCellBytes, "cell", at_nc);
+      l.reserve_cells(stream_left >= 0 ? nc : std::min<std::uint64_t>(nc, 1u << 20));
+      for (std::uint64_t i = 0; i < nc; ++i) {
+        const std::uint64_t at_cell = r.pos();
+        const char* p = r.view(kCellBytes, "a cell record");
+        const auto key = load<std::uint64_t>(p);
+        if (key >> 63) r.fail("expected a cell key < 2^63", at_cell);
+        const std::size_t before = l.cell_key.size();
+        const std::uint32_t ci = l.insert_cell(key);
+        if (l.cell_key.size() == before) r.fail("duplicate cell key", at_cell);
+        Accum& a = l.acc[ci];
+        a.n = load<std::uint32_t>(p + 8);
+        const auto dirty = load<std::uint8_t>(p + 12);
+        if (dirty > 1) r.fail("expected dirty flag 0 or 1", at_cell + 12);
+        std::memcpy(a.s, p + 13, sizeof(a.s));
+        std::memcpy(a.ss, p + 13 + sizeof(a.s), sizeof(a.ss));
+        for (int k = 0; k < 9; ++k)
+          if (!std::isfinite(k < 3 ? a.s[k] : a.ss[k - 3]))
+            r.fail(k < 3 ? "expected a finite cell sum" : "expected a finite cell sum of squares", at_cell + 13 + 8 * k);
+        if (dirty) {
+          a.dirty = 1;
+          l.dirty_cells.push_back(ci);
+        }
       }
     }
     const std::uint64_t at_ns = r.pos();
     const auto ns = r.get<std::uint64_t>("surfel count");
-    if (ns > nc) r.fail("more surfels than cells", at_ns);
-    l.surfels.reserve(ns);
-    l.cell_of_surfel.reserve(ns);
+    const std::size_t ref_bytes = keep ? 4 : 8;
+    if (keep && ns > nc) r.fail("more surfels than cells", at_ns);
+    check_count(r, ns, ref_bytes + kSurfelFieldBytes, "surfel", at_ns);
+    reserve_huge(l.surfels, ns);
+    reserve_huge(l.cell_of_surfel, ns);
+    if (!keep) {
+      reserve_huge(l.cell_key, ns);
+      reserve_huge(l.surfel_of_cell, ns);
+    }
     for (std::uint64_t i = 0; i < ns; ++i) {
       const std::uint64_t at_s = r.pos();
-      const auto ci = r.get<std::uint32_t>("surfel cell index");
-      if (ci >= nc) r.fail("surfel cell index out of range", at_s);
-      if (l.surfel_of_cell[ci] >= 0) r.fail("two surfels for one cell", at_s);
-      Surfel s;
-      r.finite_n(s.mean.data(), 3, "surfel mean");
-      r.finite_n(s.cov.data(), 9, "surfel covariance");
-      r.finite_n(s.cov_reg.data(), 9, "surfel regularised covariance");
-      r.finite_n(s.normal.data(), 3, "surfel normal");
-      r.finite_n(s.eigenvalues.data(), 3, "surfel eigenvalues");
-      s.planarity = r.finite("surfel planarity");
-      s.count = r.get<std::uint32_t>("surfel point count");
+      const char* p = r.view(ref_bytes + kSurfelFieldBytes, "a surfel record");
+      const auto si = static_cast<std::uint32_t>(l.surfels.size());
+      std::uint32_t ci = 0;
+      if (keep) {
+        ci = load<std::uint32_t>(p);
+        if (ci >= nc) r.fail("surfel cell index out of range", at_s);
+        if (l.surfel_of_cell[ci] >= 0) r.fail("two surfels for one cell", at_s);
+      } else {
+        const auto key = load<std::uint64_t>(p);
+        if (key >> 63) r.fail("expected a cell key < 2^63", at_s);
+        if (l.index_find(unpack(key)) >= 0) r.fail("two surfels for one cell", at_s);
+        ci = si;
+        l.cell_key.push_back(key);
+        l.surfel_of_cell.push_back(-1);
+      }
+      Surfel& s = l.surfels.emplace_back();
+      int bad = 0;
+      if (!parse_surfel(p + ref_bytes, s, bad))
+        r.fail(std::string("expected a finite ") + surfel_field_name(bad), at_s + ref_bytes + 8 * bad);
       // A dirty cell may have gained points since its surfel was computed.
-      const bool count_ok = l.acc[ci].dirty ? s.count <= l.acc[ci].n : s.count == l.acc[ci].n;
+      const bool count_ok = !keep || (l.acc[ci].dirty ? s.count <= l.acc[ci].n : s.count == l.acc[ci].n);
       if (!count_ok || s.count < static_cast<std::uint32_t>(cfg.min_points))
         r.fail("surfel point count inconsistent with its cell", at_s);
-      l.index_insert(l.cell_key[ci], static_cast<std::uint32_t>(l.surfels.size()));
-      l.surfel_of_cell[ci] = static_cast<std::int32_t>(l.surfels.size());
-      l.surfels.push_back(s);
+      l.index_insert(l.cell_key[ci], si);
+      l.surfel_of_cell[ci] = static_cast<std::int32_t>(si);
       l.cell_of_surfel.push_back(ci);
     }
-    for (std::size_t ci = 0; ci < l.acc.size(); ++ci)
+    for (std::size_t ci = 0; keep && ci < l.acc.size(); ++ci)
       if (!l.acc[ci].dirty && l.acc[ci].n >= static_cast<std::uint32_t>(cfg.min_points) &&
           l.surfel_of_cell[ci] < 0)
         r.fail("finalized cell " + std::to_string(ci) + " has enough points but no surfel", at_ns);
   }
+  m.read_only_ = keep_all.has_value() && !*keep_all;
   r.unread();
   return m;
 }

@@ -84,6 +84,7 @@ class SurfelMap {
 
   /// Streams one point in. NaN/Inf points and points beyond the grid range
   /// (|coordinate| ≥ 2^20 cells) are skipped and counted in num_skipped().
+  /// Throws std::logic_error on a read_only() map (all add overloads).
   void add(const Eigen::Vector3d& p_map);
   /// Adds a cloud given in its own frame: p_map = T_map_cloud · p (levels in parallel).
   void add(const std::vector<Eigen::Vector3f>& pts, const Eigen::Isometry3d& T_map_cloud);
@@ -102,7 +103,8 @@ class SurfelMap {
   const std::vector<Surfel>& surfels(std::size_t level) const;
   /// Cell of surfels(level)[i].
   CellIndex surfel_cell(std::size_t level, std::size_t i) const;
-  /// Number of occupied cells (valid or not) of a level.
+  /// Number of occupied cells (valid or not) of a level (of a read-only map:
+  /// the cells with a surfel).
   std::size_t num_cells(std::size_t level) const;
   std::uint64_t num_points() const { return num_points_; }
   std::uint64_t num_skipped() const { return num_skipped_; }
@@ -131,12 +133,19 @@ class SurfelMap {
   }
 
   /// Binary serialisation (little-endian, versioned; exact round trip of
-  /// config, cell accumulators and surfels). deserialize() throws InputError
-  /// naming `source` and the byte offset on truncated or inconsistent input;
-  /// it reads `in` in blocks and seeks back to the byte after the map (`in`
-  /// must be seekable: a file or string stream).
-  void serialize(std::ostream& out) const;
+  /// config, surfels, their neighbour index and, with CellData::kKeep, the
+  /// cell accumulators). A map written with CellData::kDrop (a model that is
+  /// only registered against, never extended: `georeg model build`) loads as
+  /// read-only: the same surfels and queries, but add() throws, and
+  /// num_cells() counts the cells holding a surfel. deserialize() throws
+  /// InputError naming `source` and the byte offset on truncated or
+  /// inconsistent input; it reads `in` in blocks and seeks back to the byte
+  /// after the map (`in` must be seekable: a file or string stream).
+  enum class CellData { kKeep, kDrop };
+  void serialize(std::ostream& out, CellData cells = CellData::kKeep) const;
   static SurfelMap deserialize(std::istream& in, const std::string& source = "<surfel stream>");
+  /// True for a map loaded without its cell accumulators (see serialize()).
+  bool read_only() const { return read_only_; }
 
   /// Approximate heap memory in bytes.
   std::size_t memory_bytes() const;
@@ -152,6 +161,7 @@ class SurfelMap {
   SurfelMapConfig config_;
   std::vector<Level> levels_;
   std::uint64_t num_points_ = 0, num_skipped_ = 0;
+  bool read_only_ = false;
 };
 
 /// Fills the derived fields of `s` (eigen-decomposition, normal, planarity,
