@@ -15,6 +15,8 @@ endif()
 
 option(GEOREG_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(GEOREG_BUILD_BENCH "Build the Google Benchmark targets" ON)
+option(GEOREG_BUILD_APPS "Build the georeg command-line tool" ON)
+option(GEOREG_BUILD_FLIGHT_TESTS "Build the tests that simulate a whole flight (ctest label 'flight')" ON)
 option(GEOREG_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(GEOREG_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 set(GEOREG_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
@@ -55,7 +57,9 @@ find_package(spdlog REQUIRED)
 find_package(PNG REQUIRED)
 
 add_subdirectory(src/georeg)
-add_subdirectory(apps/georeg)
+if(GEOREG_BUILD_APPS)
+  add_subdirectory(apps/georeg)
+endif()
 
 if(GEOREG_BUILD_TESTS)
   enable_testing()

@@ -66,3 +66,31 @@ function(georeg_fuzz NAME)
   target_link_options(fuzz_${NAME} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(fuzz_${NAME} PRIVATE ${F_DEPS})
 endfunction()
+
+# georeg_flight_test(NAME SOURCES ... DEPS ...): a GoogleTest executable test_<NAME>
+# that simulates a whole (small, `ci` scenario) flight. ctest label "flight",
+# not "unit": the release preset runs it; the sanitizer build skips it
+# (GEOREG_BUILD_FLIGHT_TESTS=OFF there), where it would take minutes.
+function(georeg_flight_test NAME)
+  cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})
+  if(NOT GEOREG_BUILD_FLIGHT_TESTS)
+    return()
+  endif()
+  foreach(dep ${T_DEPS})
+    string(REPLACE "georeg::" "georeg_" dep_target ${dep})
+    if(NOT TARGET ${dep_target})
+      message(STATUS "georeg: flight test ${NAME} needs ${dep}, not built yet; skipped")
+      return()
+    endif()
+  endforeach()
+  add_executable(test_${NAME} ${T_SOURCES})
+  target_compile_options(test_${NAME} PRIVATE ${GEOREG_WARNINGS})
+  target_include_directories(test_${NAME} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(test_${NAME} PRIVATE
+      GEOREG_SHARED_DATA_DIR="${GEOREG_SHARED_DATA_DIR}"
+      GEOREG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      GEOREG_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  target_link_libraries(test_${NAME} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(test_${NAME} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS "flight;${NAME}")
+endfunction()
