@@ -3,7 +3,8 @@
 // Jacobians: like SplitPairCost (split_cost.h) r = combine(w_a, w_b, extra),
 // but each window's Jacobian over its 4 knots comes from the spline's
 // closed-form Jacobians (analytic_window.h) instead of a 28-partial Jet pass;
-// only combine() (over 2 W + E window outputs) is AutoDiff. The knot blocks'
+// only combine() (over 2 W + E window outputs) is AutoDiff, or closed form
+// when F has combine_analytic() (e_Delta, see ImuCost). The knot blocks'
 // Jacobians are "ambient" in the sense of analytic_window.h: exact after
 // Ceres multiplies them by the knot manifold's PlusJacobian.
 // F: as for SplitPairCost, with kWindowSize 7 (pose) or 10 (pose + velocity).
@@ -59,6 +60,34 @@ class AnalyticPairCost final : public ceres::CostFunction {
       window_with_jacobian(k, us[s], knot_dt_, W == 10, w[s], dw[s]);
     }
 
+    using BlockJ = Eigen::Map<Eigen::Matrix<double, R, K, Eigen::RowMajor>>;
+    for (int b = 0; b < num_knots_; ++b)
+      if (jacobians[b] != nullptr) BlockJ(jacobians[b]).setZero();
+
+    if constexpr (requires { F::kAnalyticColumns; }) {
+      // combine() in closed form: columns [phi_a, p_a, v_a, phi_b, p_b, v_b, extra].
+      static_assert(W == 10 && F::kAnalyticColumns == 18 + E, "analytic combine of pose + velocity windows");
+      Eigen::Matrix<double, R, F::kAnalyticColumns, Eigen::RowMajor> dc;
+      if (!f_.combine_analytic(w[0], w[1], extra, residuals, dc)) return false;
+      for (int s = 0; s < 2; ++s) {
+        for (int j = 0; j < 4; ++j) {
+          double* Jp = jacobians[(*slots[s])[j]];
+          if (Jp == nullptr) continue;
+          BlockJ J(Jp);
+          J.template block<R, 4>(0, 0).noalias() += dc.template block<R, 3>(0, 9 * s) * dw[s].drot[j];
+          J.template block<R, 3>(0, 4) +=
+              dw[s].wp[j] * dc.template block<R, 3>(0, 9 * s + 3) + dw[s].wv[j] * dc.template block<R, 3>(0, 9 * s + 6);
+        }
+      }
+      if constexpr (E > 0) {
+        if (jacobians[num_knots_] != nullptr) {
+          Eigen::Map<Eigen::Matrix<double, R, E, Eigen::RowMajor>> J_extra{jacobians[num_knots_]};
+          J_extra = dc.template block<R, E>(0, 18);
+        }
+      }
+      return true;
+    }
+
     // combine() over [w_a, w_b, extra] with AutoDiff.
     using JetC = ceres::Jet<double, NC>;
     JetC ca[W], cb[W];
@@ -78,9 +107,6 @@ class AnalyticPairCost final : public ceres::CostFunction {
     }
 
     // Chain rule into the knot blocks (a knot shared by both windows sums both terms).
-    using BlockJ = Eigen::Map<Eigen::Matrix<double, R, K, Eigen::RowMajor>>;
-    for (int b = 0; b < num_knots_; ++b)
-      if (jacobians[b] != nullptr) BlockJ(jacobians[b]).setZero();
     for (int s = 0; s < 2; ++s) {
       const auto dr_dq = dr.template block<R, 4>(0, s * W);
       const auto dr_dp = dr.template block<R, 3>(0, s * W + 4);

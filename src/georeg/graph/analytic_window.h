@@ -29,6 +29,7 @@ namespace georeg::graph {
 /// d window / d knots for one window (4 knots).
 struct WindowJacobian {
   std::array<Eigen::Matrix4d, 4> dq;  ///< d q(t) [xyzw] / d knot quaternion [xyzw] ("ambient", see above)
+  std::array<Eigen::Matrix<double, 3, 4>, 4> drot;  ///< d eps(t) / d knot quaternion (right perturbation of R(t))
   std::array<double, 4> wp{};         ///< d p(t) / d p_knot = wp I
   std::array<double, 4> wv{};         ///< d v(t) / d p_knot = wv I (velocity windows)
 };
@@ -73,7 +74,8 @@ inline void window_with_jacobian(const double* const k[4], double u, double knot
     const Eigen::Quaterniond qn = Eigen::Quaterniond(k[j][3], k[j][0], k[j][1], k[j][2]).normalized();
     const Eigen::Matrix<double, 3, 4> M =
         2.0 * qn.toRotationMatrix().transpose() * detail::quaternion_plus_jacobian_t(qn);
-    J.dq[j] = S * PJ.rotation.d_rot[j] * M;
+    J.drot[j] = PJ.rotation.d_rot[j] * M;
+    J.dq[j] = S * J.drot[j];
     J.wp[j] = PJ.position.weight[j];
   }
   if (with_velocity) {

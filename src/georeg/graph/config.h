@@ -135,6 +135,10 @@ struct SolverConfig {
   double gradient_tolerance = 1e-10;
   double parameter_tolerance = 1e-10;
   std::string linear_solver = "sparse_normal_cholesky";  ///< or "sparse_schur", "dense_qr"
+  double initial_trust_region_radius = 1e8;  ///< Ceres' LM initial radius (1 / initial damping); the
+                                             ///< initial state is close (odometry + aligned anchor):
+                                             ///< campus 166 s: 7 instead of 16 iterations (Ceres' 1e4)
+  std::string trust_region = "levenberg_marquardt";  ///< or "dogleg"
   bool analytic_jacobians = true;  ///< d_o / d_r / e_Delta windows: closed-form spline Jacobians
                                    ///< (analytic_pair_cost.h) instead of per-window AutoDiff
 };
@@ -146,6 +150,9 @@ void describe(V& v, SolverConfig& c) {
   v.field("gradient_tolerance", c.gradient_tolerance, "Ceres gradient tolerance").range(0.0, 1.0);
   v.field("parameter_tolerance", c.parameter_tolerance, "Ceres parameter tolerance").range(0.0, 1.0);
   v.field("linear_solver", c.linear_solver, "sparse_normal_cholesky, sparse_schur or dense_qr");
+  v.field("initial_trust_region_radius", c.initial_trust_region_radius,
+          "initial trust region radius (LM: inverse of the initial damping)").range(1e-6, 1e32);
+  v.field("trust_region", c.trust_region, "trust region strategy: levenberg_marquardt or dogleg");
   v.field("analytic_jacobians", c.analytic_jacobians,
           "closed-form spline window Jacobians for d_o, d_r and e_Delta (false: AutoDiff per window; same "
           "result, slower)");

@@ -150,6 +150,56 @@ struct ImuCost {
     return true;
   }
 
+  /// combine() with its Jacobian in closed form (Forster et al. TRO'17), the
+  /// window rotations perturbed on the right (R <- R Exp(phi)). Columns of J:
+  /// [phi_i, p_i, v_i, phi_j, p_j, v_j, omega_b, alpha_b] (3 each).
+  static constexpr int kAnalyticColumns = 24;
+  bool combine_analytic(const double* wa, const double* wb, const double* b, double* residual,
+                        Eigen::Matrix<double, 9, kAnalyticColumns, Eigen::RowMajor>& J) const {
+    using V3 = Eigen::Vector3d;
+    using M3 = Eigen::Matrix3d;
+    const sensors::ImuPreintegration& pi = *preintegration;
+    const Eigen::Quaterniond R_i(wa[3], wa[0], wa[1], wa[2]), R_j(wb[3], wb[0], wb[1], wb[2]);
+    const V3 p_i(wa[4], wa[5], wa[6]), v_i(wa[7], wa[8], wa[9]);
+    const V3 p_j(wb[4], wb[5], wb[6]), v_j(wb[7], wb[8], wb[9]);
+    const V3 dbg = V3(b[0], b[1], b[2]) - pi.bg0(), dba = V3(b[3], b[4], b[5]) - pi.ba0();
+    const double dt = pi.dt();
+    const V3 phi_bg = pi.dR_dbg() * dbg;
+    const Eigen::Quaterniond dR_corr = pi.dR() * geometry::so3::exp(phi_bg);
+    const M3 RiT = R_i.conjugate().toRotationMatrix();
+    const V3 a = RiT * (p_j - p_i - v_i * dt - 0.5 * gravity * dt * dt);
+    const V3 c = RiT * (v_j - v_i - gravity * dt);
+    const Eigen::Quaterniond E = dR_corr.conjugate() * R_i.conjugate() * R_j;
+    Eigen::Matrix<double, 9, 1> r;
+    r.segment<3>(0) = a - (pi.dp() + pi.dp_dbg() * dbg + pi.dp_dba() * dba);
+    r.segment<3>(3) = geometry::so3::log(E);
+    r.segment<3>(6) = c - (pi.dv() + pi.dv_dbg() * dbg + pi.dv_dba() * dba);
+    const M3 Jr_inv = geometry::so3::right_jacobian_inv(V3(r.segment<3>(3)));
+    Eigen::Matrix<double, 9, kAnalyticColumns> D = Eigen::Matrix<double, 9, kAnalyticColumns>::Zero();
+    // r_p = R_i^T (p_j - p_i - v_i dt - g dt^2 / 2) - dp_corr
+    D.block<3, 3>(0, 0) = geometry::so3::hat(a);
+    D.block<3, 3>(0, 3) = -RiT;
+    D.block<3, 3>(0, 6) = -RiT * dt;
+    D.block<3, 3>(0, 12) = RiT;
+    D.block<3, 3>(0, 18) = -pi.dp_dbg();
+    D.block<3, 3>(0, 21) = -pi.dp_dba();
+    // r_R = Log(dR_corr^T R_i^T R_j)
+    D.block<3, 3>(3, 0) = -Jr_inv * (R_j.conjugate() * R_i).toRotationMatrix();
+    D.block<3, 3>(3, 9) = Jr_inv;
+    D.block<3, 3>(3, 18) =
+        -Jr_inv * E.conjugate().toRotationMatrix() * geometry::so3::right_jacobian(phi_bg) * pi.dR_dbg();
+    // r_v = R_i^T (v_j - v_i - g dt) - dv_corr
+    D.block<3, 3>(6, 0) = geometry::so3::hat(c);
+    D.block<3, 3>(6, 6) = -RiT;
+    D.block<3, 3>(6, 15) = RiT;
+    D.block<3, 3>(6, 18) = -pi.dv_dbg();
+    D.block<3, 3>(6, 21) = -pi.dv_dba();
+    Eigen::Map<Eigen::Matrix<double, 9, 1>> out(residual);
+    out = sqrt_information * r;
+    J = sqrt_information * D;
+    return true;
+  }
+
   template <class T>
   bool operator()(const T* const* p, T* residual) const {
     const T* ka[4] = {p[slots_a[0]], p[slots_a[1]], p[slots_a[2]], p[slots_a[3]]};

@@ -85,7 +85,11 @@ nlohmann::json result_json(const GraphResult& r) {
                  {"jacobian_s", s.jacobian_evaluation_time_in_seconds},
                  {"residual_s", s.residual_evaluation_time_in_seconds},
                  {"linear_solver_s", s.linear_solver_time_in_seconds}};
+  nlohmann::json costs = nlohmann::json::array();
+  for (const auto& it : s.iterations) costs.push_back(it.cost);
+  j["solver"]["cost_per_iteration"] = costs;
   j["seconds"] = r.seconds;
+  j["cpu_seconds"] = r.cpu_seconds;
   j["warnings"] = r.warnings;
   return j;
 }
@@ -238,7 +242,7 @@ std::string optimize_summary_text(const OptimizeRun& run) {
     s << name << ": anchor from " << anchor_source_name(r.anchor_init.source) << " (" << r.anchor_init.inliers
       << "/" << r.anchor_init.pairs << " inliers), yaw " << geometry::yaw_of(r.T_a.q) * 180.0 / M_PI << " deg, "
       << r.gnss_rejected << " raw GNSS fixes rejected, " << r.summary.iterations.size() << " iterations ("
-      << r.solves << " solves), " << r.seconds << " s\n";
+      << r.solves << " solves), " << r.seconds << " s wall, " << r.cpu_seconds << " s CPU\n";
     std::istringstream lines(stats_text(r));
     for (std::string l; std::getline(lines, l);) s << "  " << l << "\n";
   };

@@ -4,6 +4,8 @@
 #include <ceres/manifold.h>
 #include <ceres/product_manifold.h>
 
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -342,6 +344,14 @@ ceres::Solver::Options solver_options(const SolverConfig& c) {
   o.parameter_tolerance = c.parameter_tolerance;
   o.logging_type = ceres::SILENT;
   o.minimizer_progress_to_stdout = false;
+  o.initial_trust_region_radius = c.initial_trust_region_radius;
+  if (c.trust_region == "levenberg_marquardt")
+    o.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  else if (c.trust_region == "dogleg")
+    o.trust_region_strategy_type = ceres::DOGLEG;
+  else
+    throw InputError("graph config", InputError::field("solver.trust_region"),
+                     "expected levenberg_marquardt or dogleg, got '" + c.trust_region + "'");
   if (c.linear_solver == "sparse_normal_cholesky")
     o.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   else if (c.linear_solver == "sparse_schur")
@@ -379,8 +389,17 @@ void outage_warnings(const GraphState& st, const GraphInput& in, const std::vect
 
 }  // namespace
 
+namespace {
+double process_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+}  // namespace
+
 GraphResult solve(const GraphInput& input, const GraphConfig& config, std::span<const double> stamps) {
   const Stopwatch watch;
+  const double cpu0 = process_cpu_seconds();
   GraphResult res;
   GraphState state = initial_state(input, config);
   const ceres::Solver::Options options = solver_options(config.solver);
@@ -458,6 +477,7 @@ GraphResult solve(const GraphInput& input, const GraphConfig& config, std::span<
                            " requested stamps lie outside the scans' time span; their poses are clamped to it");
   for (const auto& w : res.warnings) spdlog::warn("graph: {}", w);
   res.seconds = watch.seconds();
+  res.cpu_seconds = process_cpu_seconds() - cpu0;
   return res;
 }
 

@@ -121,6 +121,7 @@ struct GraphResult {
   int solves = 0;                   ///< solves run (1 + re-gates)
   ceres::Solver::Summary summary;   ///< of the last solve
   double seconds = 0.0;             ///< wall time of solve() [s]
+  double cpu_seconds = 0.0;         ///< process CPU time during solve() (all threads) [s]
   std::vector<std::string> warnings;
 };
 
