@@ -16,6 +16,7 @@ GlobalOptions& global_options();
 void add_info_command(CLI::App& app);
 void add_model_command(CLI::App& app);
 void add_odometry_command(CLI::App& app);
+void add_optimize_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 
 }  // namespace georeg::cli

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   cli::add_info_command(app);
   cli::add_model_command(app);
   cli::add_odometry_command(app);
+  cli::add_optimize_command(app);
 #ifdef GEOREG_HAVE_SIMULATE
   cli::add_simulate_command(app);
 #endif

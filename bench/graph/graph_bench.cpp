@@ -43,6 +43,7 @@ void BM_GraphSolve(benchmark::State& state) {
   state.counters["jac_s"] = r.summary.jacobian_evaluation_time_in_seconds;
   state.counters["linsolve_s"] = r.summary.linear_solver_time_in_seconds;
   state.counters["ceres_s"] = r.summary.total_time_in_seconds;
+  state.counters["solve_cpu_s"] = r.cpu_seconds;
 }
 BENCHMARK(BM_GraphSolve)->Arg(166)->Arg(600)->Arg(1800)->Arg(3600)->Unit(benchmark::kMillisecond)->Iterations(1)
     ->UseRealTime();
