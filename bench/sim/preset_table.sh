@@ -8,7 +8,7 @@
 #     GEOREG   the georeg binary            (default build/release/apps/georeg/georeg)
 #     OUT_DIR  where the datasets go         (default /tmp/georeg_presets)
 #     SEED     master seed of every run      (default 1)
-#   PRESETS="campus ci"  only these synthetic presets (default: all of them, incl. the 1 h 'long')
+#   PRESETS="campus ci"  only these synthetic presets (default: all of them, incl. the 1 h 'long'; "" = none)
 #   NRW=0                skip the two runs on the NRW tile
 #   KEEP=1               keep the datasets (default: only OUT_DIR/<run>.json, .log and .time stay; they are GBs)
 set -euo pipefail
@@ -16,7 +16,7 @@ here="$(cd "$(dirname "$0")/../.." && pwd)"
 georeg="${1:-$here/build/release/apps/georeg/georeg}"
 out="${2:-/tmp/georeg_presets}"
 seed="${3:-1}"
-presets="${PRESETS:-campus canyon outliers vegetation no-magnetometer ci long}"
+presets="${PRESETS-campus canyon outliers vegetation no-magnetometer ci long}"
 tile="${GEOREG_NRW_TILE:-$here/../shared/data/citygml/LoD2_32_356_5655_1_NW.gml}"
 mkdir -p "$out"
 
