@@ -17,6 +17,7 @@ void add_info_command(CLI::App& app);
 void add_model_command(CLI::App& app);
 void add_odometry_command(CLI::App& app);
 void add_optimize_command(CLI::App& app);
+void add_refine_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 
 }  // namespace georeg::cli

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   cli::add_model_command(app);
   cli::add_odometry_command(app);
   cli::add_optimize_command(app);
+  cli::add_refine_command(app);
 #ifdef GEOREG_HAVE_SIMULATE
   cli::add_simulate_command(app);
 #endif
