@@ -158,6 +158,15 @@ void describe(V& v, SolverConfig& c) {
           "result, slower)");
 }
 
+/// The anchor's robust alignment: 2000 consensus trials instead of the
+/// alignment's 200 (raw GNSS with 75 % gross outliers over 80 s of flight:
+/// 200 trials found 1 inlier of 396 and a 665 m wrong anchor, 2000 found 28 and 2.7 m).
+inline geometry::AlignmentConfig default_anchor_alignment() {
+  geometry::AlignmentConfig a;
+  a.robust.consensus_trials = 2000;
+  return a;
+}
+
 struct GraphConfig {
   double knot_dt_s = 0.1;               ///< knot spacing of T_X ([P] III-E)
   Gauge gauge = Gauge::kFixFirstKnot;
@@ -168,7 +177,7 @@ struct GraphConfig {
   double smoothness_sigma_rad = 0.02;   ///< ... (rotation) [rad]
   double outage_warning_s = 10.0;       ///< warn about gaps between absolute constraints longer than this
   bool robust_anchor_init = true;       ///< consensus + IRLS anchor alignment (raw GNSS outliers)
-  geometry::AlignmentConfig anchor_alignment;
+  geometry::AlignmentConfig anchor_alignment = default_anchor_alignment();
   RobustConfig huber;
   GnssConfig gnss;
   RefinedConfig refined;
