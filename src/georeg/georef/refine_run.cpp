@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 
+#include "georeg/common/error.h"
 #include "georeg/common/log.h"
 #include "georeg/geo/converter.h"
 #include "georeg/odometry/output.h"
@@ -16,13 +17,22 @@ namespace georeg::georef {
 RefineRunSummary run_refine(const io::Dataset& ds, const model::BuiltModel& model, RefineRunConfig cfg,
                             const std::string& out_dir, const RefineRunOptions& options) {
   RefineRunSummary sum;
-  if (ds.info.crs != model.crs)
+  if (ds.info.crs != model.crs && model.crs.size() < 64)
     spdlog::warn("dataset CRS '{}' differs from the model's '{}': GNSS is converted to the model's", ds.info.crs,
                  model.crs);
   // Local maps must share the model's surfel levels to be registered against it.
   cfg.odometry.local_maps.surfels.cell_sizes_m = model.surfels.config().cell_sizes_m;
 
-  const geo::GeoConverter conv(model.crs, cfg.refine.geo);
+  // GNSS goes into the model's CRS; a model CRS given only as WKT (e.g. from
+  // ALS files) that the converter cannot name falls back to the dataset's.
+  const geo::GeoConverter conv = [&] {
+    try {
+      return geo::GeoConverter(model.crs, cfg.refine.geo);
+    } catch (const InputError& e) {
+      spdlog::warn("model CRS not usable for GNSS ({}); using the dataset's {}", e.message(), ds.info.crs);
+      return geo::GeoConverter(ds.info.crs, cfg.refine.geo);
+    }
+  }();
   RefineInputs in;
   in.model_surfels = &model.surfels;
   in.height_map = &model.height_map;
