@@ -152,12 +152,15 @@ TEST(Registration, CorridorLeavesTheAlongCorridorDirectionUnconstrained) {
   const Eigen::Vector3d err = r.T_model_scene.translation() - T_true.translation();
   EXPECT_LT(std::abs(err.dot(across)), 0.01);
   EXPECT_LT(std::abs(err.z()), 0.01);
-  EXPECT_GT(translational_condition_number(r.information), 1e6);
+  // Degenerate: κ is far (two orders) beyond any slippage threshold a
+  // well-constrained scene comes near (κ ~ 1–10 there, τ = 100 by default);
+  // its exact size is rounding noise (1e5 with clang, 1e6+ with GCC).
+  EXPECT_GT(translational_condition_number(r.information), 1e4);
   // The weakest translational direction (in the scene frame) is the corridor axis.
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(translational_information(r.information));
   const Eigen::Vector3d weakest_map = r.T_model_scene.linear() * es.eigenvectors().col(0);
   EXPECT_GT(std::abs(weakest_map.dot(along)), 0.999);
-  EXPECT_GT(es.eigenvalues()(1), 1e6 * std::max(es.eigenvalues()(0), 1e-300));
+  EXPECT_GT(es.eigenvalues()(1), 1e4 * std::max(es.eigenvalues()(0), 1e-300));
   // The other two are well conditioned among themselves.
   EXPECT_LT(es.eigenvalues()(2) / es.eigenvalues()(1), 100.0);
 }
