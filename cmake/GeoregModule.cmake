@@ -23,17 +23,30 @@ function(georeg_module NAME)
   set_target_properties(georeg_${NAME} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 
-# georeg_test(NAME SOURCES ... DEPS ...): one GoogleTest executable test_<NAME>.
+# georeg_test(NAME SOURCES ... DEPS ... [FLIGHT]): one GoogleTest executable
+# test_<NAME>, ctest labels "unit;<NAME>". With FLIGHT: a test that simulates a
+# whole (small, `ci` scenario) flight, labels "flight;<NAME>" — the release
+# preset runs it; the sanitizer build, where it would take minutes, does not
+# build it (GEOREG_BUILD_FLIGHT_TESTS=OFF there).
 function(georeg_test NAME)
-  cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(T "FLIGHT" "" "SOURCES;DEPS" ${ARGN})
+  set(kind "test suite")
+  set(label unit)
+  if(T_FLIGHT)
+    if(NOT GEOREG_BUILD_FLIGHT_TESTS)
+      return()
+    endif()
+    set(kind "flight test")
+    set(label flight)
+  endif()
   if(NOT T_SOURCES)
-    message(STATUS "georeg: test suite ${NAME} has no sources yet; skipped")
+    message(STATUS "georeg: ${kind} ${NAME} has no sources yet; skipped")
     return()
   endif()
   foreach(dep ${T_DEPS})
     string(REPLACE "georeg::" "georeg_" dep_target ${dep})
     if(NOT TARGET ${dep_target})
-      message(STATUS "georeg: test suite ${NAME} needs ${dep}, not built yet; skipped")
+      message(STATUS "georeg: ${kind} ${NAME} needs ${dep}, not built yet; skipped")
       return()
     endif()
   endforeach()
@@ -46,7 +59,7 @@ function(georeg_test NAME)
       GEOREG_BINARY_DIR="${PROJECT_BINARY_DIR}")
   target_link_libraries(test_${NAME} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main)
   gtest_discover_tests(test_${NAME} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS "unit;${NAME}")
+                       PROPERTIES LABELS "${label};${NAME}")
 endfunction()
 
 # georeg_bench(NAME SOURCES ... DEPS ...): one Google Benchmark executable bench_<NAME>.
@@ -67,30 +80,3 @@ function(georeg_fuzz NAME)
   target_link_libraries(fuzz_${NAME} PRIVATE ${F_DEPS})
 endfunction()
 
-# georeg_flight_test(NAME SOURCES ... DEPS ...): a GoogleTest executable test_<NAME>
-# that simulates a whole (small, `ci` scenario) flight. ctest label "flight",
-# not "unit": the release preset runs it; the sanitizer build skips it
-# (GEOREG_BUILD_FLIGHT_TESTS=OFF there), where it would take minutes.
-function(georeg_flight_test NAME)
-  cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})
-  if(NOT GEOREG_BUILD_FLIGHT_TESTS)
-    return()
-  endif()
-  foreach(dep ${T_DEPS})
-    string(REPLACE "georeg::" "georeg_" dep_target ${dep})
-    if(NOT TARGET ${dep_target})
-      message(STATUS "georeg: flight test ${NAME} needs ${dep}, not built yet; skipped")
-      return()
-    endif()
-  endforeach()
-  add_executable(test_${NAME} ${T_SOURCES})
-  target_compile_options(test_${NAME} PRIVATE ${GEOREG_WARNINGS})
-  target_include_directories(test_${NAME} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-  target_compile_definitions(test_${NAME} PRIVATE
-      GEOREG_SHARED_DATA_DIR="${GEOREG_SHARED_DATA_DIR}"
-      GEOREG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-      GEOREG_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  target_link_libraries(test_${NAME} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main)
-  gtest_discover_tests(test_${NAME} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS "flight;${NAME}")
-endfunction()

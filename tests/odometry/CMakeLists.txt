@@ -15,6 +15,6 @@ georeg_test(odometry
 
 # Drift on the simulated `ci` flight (simulates 40 s of 512-column LiDAR, then
 # runs the whole odometry: ~30-45 s in release).
-georeg_flight_test(odometry_ci
+georeg_test(odometry_ci FLIGHT
   SOURCES ci_scenario_test.cpp
   DEPS georeg::odometry georeg::sim)
