@@ -522,18 +522,6 @@ class Reader {
     raw(&v, sizeof(T), what);
     return v;
   }
-  double finite(const char* what) {
-    const std::uint64_t at = pos_;
-    const double v = get<double>(what);
-    if (!std::isfinite(v)) fail(std::string("expected a finite ") + what, at);
-    return v;
-  }
-  void finite_n(double* dst, int n, const char* what) {
-    const std::uint64_t at = pos_;
-    raw(dst, static_cast<std::size_t>(n) * sizeof(double), what);
-    for (int i = 0; i < n; ++i)
-      if (!std::isfinite(dst[i])) fail(std::string("expected a finite ") + what, at + i * sizeof(double));
-  }
   /// The next n bytes as one contiguous block (n ≤ the block size), consumed.
   const char* view(std::size_t n, const char* what) {
     if (buf_.size() - head_ < n && !refill_keeping(n))
