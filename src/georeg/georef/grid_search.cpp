@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "georeg/common/log.h"
 #include "georeg/surfel/result.h"
@@ -15,8 +16,57 @@ namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
 
-double rotation_angle(const Eigen::Matrix3d& R) {
-  return Eigen::AngleAxisd(R).angle();
+double grid_search_rotation_angle(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle(); }
+
+constexpr double kGridSearchCellTol = 1e-9;  // relative tolerance when matching cell sizes
+
+bool grid_search_has_cell(const surfel::SurfelMap& m, double cell) {
+  for (std::size_t l = 0; l < m.num_levels(); ++l)
+    if (std::abs(m.cell_size(l) - cell) <= kGridSearchCellTol * cell) return true;
+  return false;
+}
+
+// Registration levels both maps have, in registration order (coarse → fine).
+std::vector<double> grid_search_shared_cells(const surfel::SurfelMap& model, const surfel::SurfelMap& local,
+                                             const surfel::RegistrationConfig& cfg) {
+  std::vector<double> cells = cfg.cell_sizes_m;
+  if (cells.empty())
+    for (std::size_t l = 0; l < model.num_levels(); ++l) cells.push_back(model.cell_size(l));
+  std::vector<double> out;
+  for (double c : cells)
+    if (grid_search_has_cell(model, c) && grid_search_has_cell(local, c)) out.push_back(c);
+  return out;
+}
+
+// Hypotheses that converged to the same pose become one (deterministic: input
+// order; the representative is the one of lowest final cost).
+// Hypotheses not registered on any level yet are kept apart (or dropped with
+// drop_unregistered).
+std::vector<Hypothesis> grid_search_merge(std::vector<Hypothesis> hyps, double max_translation_m,
+                                          double max_rotation_deg, bool drop_unregistered) {
+  std::vector<Hypothesis> unique;
+  for (auto& h : hyps) {
+    if (h.registration.num_associations == 0) {
+      if (!drop_unregistered) unique.push_back(std::move(h));
+      continue;
+    }
+    bool merged = false;
+    for (auto& u : unique) {
+      if (u.registration.num_associations == 0) continue;
+      const Eigen::Isometry3d& A = u.registration.T_model_scene;
+      const Eigen::Isometry3d& B = h.registration.T_model_scene;
+      if ((A.translation() - B.translation()).norm() < max_translation_m &&
+          grid_search_rotation_angle(A.linear().transpose() * B.linear()) < max_rotation_deg * kDegToRad) {
+        const int m = u.merged + h.merged;
+        if (h.registration.final_cost < u.registration.final_cost) u = std::move(h);
+        u.merged = m;
+        merged = true;
+        break;
+      }
+    }
+    if (!merged) unique.push_back(std::move(h));
+  }
+  return unique;
 }
 
 }  // namespace
@@ -70,41 +120,52 @@ RefinementResult refine_local_map(const surfel::SurfelMap& model_surfels, const 
   }
   const auto offsets = grid_offsets(grid, local.search_yaw);
   out.n_hypotheses = offsets.size();
-  std::vector<Hypothesis> hyps(offsets.size());
-  tbb::parallel_for(std::size_t(0), offsets.size(), [&](std::size_t i) {
-    Hypothesis& h = hyps[i];
-    h.offset = offsets[i];
-    h.T_init = apply_offset(local.T_map_local_init, local.center_local, offsets[i]);
-    h.registration = surfel::register_surfels(model_surfels, *local.surfels, h.T_init, grid.registration);
-  });
-  // Merge hypotheses that converged to the same pose (deterministic: grid order).
-  std::vector<Hypothesis> unique;
-  for (auto& h : hyps) {
-    if (h.registration.num_associations == 0) continue;
-    bool merged = false;
-    for (auto& u : unique) {
-      const Eigen::Isometry3d& A = u.registration.T_model_scene;
-      const Eigen::Isometry3d& B = h.registration.T_model_scene;
-      if ((A.translation() - B.translation()).norm() < grid.merge_translation_m &&
-          rotation_angle(A.linear().transpose() * B.linear()) < grid.merge_rotation_deg * kDegToRad) {
-        ++u.merged;
-        if (h.registration.final_cost < u.registration.final_cost) {
-          const int m = u.merged;
-          u = h;
-          u.merged = m;
-        }
-        merged = true;
-        break;
-      }
-    }
-    if (!merged) unique.push_back(h);
+  // Coarse to fine over the hypotheses: level by level for all hypotheses
+  // together, merging those that agree after each coarse level.
+  const std::vector<double> cells = grid_search_shared_cells(model_surfels, *local.surfels, grid.registration);
+  std::vector<Hypothesis> unique(offsets.size());
+  for (std::size_t i = 0; i < offsets.size(); ++i) {
+    unique[i].offset = offsets[i];
+    unique[i].T_init = apply_offset(local.T_map_local_init, local.center_local, offsets[i]);
+    unique[i].registration.T_model_scene = unique[i].T_init;
   }
+  for (std::size_t li = 0; li < cells.size(); ++li) {
+    const bool finest = li + 1 == cells.size();
+    const Stopwatch level_watch;
+    surfel::RegistrationConfig cfg = grid.registration;
+    cfg.cell_sizes_m = {cells[li]};
+    if (!finest) {
+      cfg.lm = grid.coarse_lm;
+      cfg.association.neighbourhood = grid.coarse_neighbourhood;
+    }
+    out.n_per_level.push_back(unique.size());
+    tbb::parallel_for(std::size_t(0), unique.size(), [&](std::size_t i) {
+      surfel::RegistrationResult& acc = unique[i].registration;
+      surfel::RegistrationResult r =
+          surfel::register_surfels(model_surfels, *local.surfels, acc.T_model_scene, cfg);
+      // A skipped level (too few associations) leaves the pose and the result
+      // of the previous level, as within one coarse-to-fine registration.
+      r.levels.insert(r.levels.begin(), acc.levels.begin(), acc.levels.end());
+      if (r.iterations == 0) {
+        acc.levels = std::move(r.levels);
+        return;
+      }
+      r.iterations += acc.iterations;
+      acc = std::move(r);
+    });
+    (finest ? out.fine_ms : out.coarse_ms) += level_watch.milliseconds();
+    if (!finest && grid.level_merge_fraction > 0.0)
+      unique = grid_search_merge(std::move(unique), grid.level_merge_fraction * cells[li],
+                                 grid.coarse_merge_rotation_deg, false);
+  }
+  unique = grid_search_merge(std::move(unique), grid.merge_translation_m, grid.merge_rotation_deg, true);
   if (unique.empty()) {
     out.reason = "no hypothesis found model surfels to register to (local map outside the model?)";
     out.search_ms = watch.milliseconds();
     return out;
   }
   // [P] III-D: plausibility of every distinct local minimum.
+  const double t_score = watch.milliseconds();
   tbb::parallel_for(std::size_t(0), unique.size(), [&](std::size_t i) {
     unique[i].plausibility =
         plausibility_score(height_map, local.scans, unique[i].registration.T_model_scene, plaus);
@@ -117,13 +178,22 @@ RefinementResult refine_local_map(const surfel::SurfelMap& model_surfels, const 
   out.score = best.plausibility.s_W;
   out.information = best.registration.information;
   out.n_unique = unique.size();
+  const double t_slip = watch.milliseconds();
+  out.score_ms = t_slip - t_score;
   // Slippage test in both directions ([P] III-D).
   const SlippageResult slip =
       slippage(model_surfels, *local.surfels, out.T_ref, grid.registration.association, acc.slippage);
   out.kappa_local = slip.kappa_local;
   out.kappa_model = slip.kappa_model;
   out.search_ms = watch.milliseconds();
+  out.slippage_ms = out.search_ms - t_slip;
   out.hypotheses = std::move(unique);
+  std::string per_level;
+  for (std::size_t n : out.n_per_level) per_level += (per_level.empty() ? "" : "/") + std::to_string(n);
+  spdlog::debug("grid search: {} hypotheses, per level {}, {} distinct; coarse {:.0f} ms, fine {:.0f} ms, "
+                "s_W {:.0f} ms, slippage {:.0f} ms",
+                out.n_hypotheses, per_level, out.n_unique, out.coarse_ms, out.fine_ms,
+                out.score_ms, out.slippage_ms);
 
   if (!(out.kappa_local < acc.tau) || !(out.kappa_model < acc.tau)) {
     out.reason = "slippage: kappa local->model " + std::to_string(out.kappa_local) + ", model->local " +

@@ -31,6 +31,16 @@ constexpr auto enum_entries(YawSearch) {
                     std::pair{YawSearch::kOff, "off"}};
 }
 
+/// Coarse-level LM of the grid search: steps below 1 % of the cell (4 cm at
+/// 4 m) or a cost change below 1e-4 end the level.
+inline surfel::LevenbergMarquardtConfig grid_search_default_coarse_lm() {
+  surfel::LevenbergMarquardtConfig c;
+  c.step_tolerance_translation = 0.01;
+  c.step_tolerance_rotation_rad_per_m = 1e-3;
+  c.min_relative_cost_change = 1e-4;
+  return c;
+}
+
 struct GridSearchConfig {
   double radius_m = 8.0;            ///< R: search radius [m] ([P] III-C; the paper times 8 m)
   double step_m = 2.0;              ///< s: grid step [m] ([P] III-C: "e.g. 2 m"; timed with 4 m)
@@ -39,6 +49,19 @@ struct GridSearchConfig {
   double yaw_step_deg = 15.0;       ///< yaw offset step [deg]
   double merge_translation_m = 0.1; ///< converged poses closer than this ... [m]
   double merge_rotation_deg = 0.5;  ///< ... and this are one hypothesis [deg]
+  /// Coarse to fine over the hypotheses: the registration runs level by
+  /// level (coarse → fine) for all hypotheses together, and after every level
+  /// but the finest, hypotheses whose poses agree within
+  /// level_merge_fraction × cell size (and coarse_merge_rotation_deg) are
+  /// merged, so that the finer, more expensive levels run only on the distinct
+  /// survivors (0 = no merging before the end: every hypothesis runs every level).
+  double level_merge_fraction = 0.1;
+  double coarse_merge_rotation_deg = 1.0;
+  /// LM of the coarse levels: they only have to bring a hypothesis into the
+  /// basin of the next finer level (the finest level uses registration.lm).
+  surfel::LevenbergMarquardtConfig coarse_lm = grid_search_default_coarse_lm();
+  /// Candidate cells of the coarse levels (the finest uses registration.association).
+  surfel::Neighbourhood coarse_neighbourhood = surfel::Neighbourhood::kCells27;
   surfel::RegistrationConfig registration;
 };
 template <class V>
@@ -52,6 +75,15 @@ void describe(V& v, GridSearchConfig& c) {
           "hypotheses converged closer than this are merged [m]").range(0.0, 100.0);
   v.field("merge_rotation_deg", c.merge_rotation_deg,
           "... and closer than this in rotation [deg]").range(0.0, 180.0);
+  v.field("level_merge_fraction", c.level_merge_fraction,
+          "after each coarse registration level, hypotheses closer than this times the cell size are merged "
+          "(only distinct ones run the finer levels; 0 = merge only at the end)").range(0.0, 10.0);
+  v.field("coarse_merge_rotation_deg", c.coarse_merge_rotation_deg,
+          "... and closer than this in rotation [deg]").range(0.0, 180.0);
+  v.section("coarse_lm", c.coarse_lm,
+            "Levenberg-Marquardt of the coarse levels (only has to reach the next level's basin)");
+  v.field("coarse_neighbourhood", c.coarse_neighbourhood,
+          "candidate model cells on the coarse levels: cells27 (MARS) or cells8 (nearest 2x2x2, ~3x faster, finds other local minima)");
   v.section("registration", c.registration, "registration of the local map against the model (MARS)");
 }
 
@@ -97,6 +129,11 @@ struct RefinementResult {
   std::size_t n_hypotheses = 0;         ///< offsets tried
   std::size_t n_unique = 0;             ///< after merging
   double search_ms = 0.0;               ///< registration + scoring wall time
+  double coarse_ms = 0.0;               ///< of which: registration on the coarse levels
+  double fine_ms = 0.0;                 ///< registration on the finest level (distinct survivors)
+  double score_ms = 0.0;                ///< s_W of the distinct hypotheses
+  double slippage_ms = 0.0;             ///< kappa of the best
+  std::vector<std::size_t> n_per_level; ///< hypotheses registered on each level (coarse → fine)
   std::vector<Hypothesis> hypotheses;   ///< unique hypotheses, best first
 };
 

@@ -47,6 +47,7 @@ PointScore score_point(const model::HeightMap& map, const Eigen::Vector3d& o, co
   double h_pm = -std::numeric_limits<double>::infinity();  // highest model cell within theta of p
   bool left_map = false;
   const bool single_cell = (oix == eix && oiy == eiy);
+  const double early_exit_m = std::max(cfg.theta_m, cfg.window_depth_m);
   model::HeightMap::for_each_cell_on_line(oix, oiy, eix, eiy, [&](int ix, int iy) {
     if (!single_cell && ix == oix && iy == oiy) return true;  // the sensor's own cell
     const float hm = map.height(ix, iy);
@@ -58,7 +59,12 @@ PointScore score_point(const model::HeightMap& map, const Eigen::Vector3d& o, co
     const double d = t * length;
     if (std::abs(d - s.d_p) <= cfg.theta_m || (ix == pix && iy == piy)) h_pm = std::max(h_pm, double(hm));
     const double h_r = o.z() + t * (p.z() - o.z());  // ray height, interpolated (extrapolated beyond p)
-    if (std::isnan(t_hit) && hm > h_r + cfg.intersection_margin_m) t_hit = std::clamp(t, 0.0, t_end);
+    if (std::isnan(t_hit) && hm > h_r + cfg.intersection_margin_m) {
+      t_hit = std::clamp(t, 0.0, t_end);
+      // Intersected well before p: c_ray = d_pm / d_p, no hit, not an interior
+      // point, whatever the rest of the ray holds.
+      if (s.d_p - t_hit * length > early_exit_m) return false;
+    }
     return true;
   });
   if (left_map && std::isnan(t_hit)) {
@@ -99,6 +105,18 @@ std::vector<Eigen::Vector3f> voxel_filter(const std::vector<Eigen::Vector3f>& po
     const Eigen::Vector3i k((p.cast<double>() * inv).array().floor().cast<int>());
     if (seen.insert(k).second) out.push_back(p);
   }
+  return out;
+}
+
+std::vector<Eigen::Vector3f> scoring_points(const std::vector<Eigen::Vector3f>& points,
+                                            const PlausibilityConfig& cfg) {
+  std::vector<Eigen::Vector3f> v = voxel_filter(points, cfg.voxel_m);
+  const auto cap = static_cast<std::size_t>(std::max(cfg.max_points_per_scan, 0));
+  if (cap == 0 || v.size() <= cap) return v;
+  std::vector<Eigen::Vector3f> out;
+  out.reserve(cap);
+  // Even stride over the scan order (the points keep their spatial spread).
+  for (std::size_t k = 0; k < cap; ++k) out.push_back(v[k * v.size() / cap]);
   return out;
 }
 

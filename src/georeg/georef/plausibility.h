@@ -48,6 +48,11 @@ struct PlausibilityConfig {
   double voxel_m = 0.5;              ///< voxel filter of the scan points before scoring [m] ([P] III-D)
   double window_depth_m = 1.5;       ///< interior points up to this depth are left out [m]
   double intersection_margin_m = 0.0;  ///< h_m must exceed h_r by this to intersect [m] ([P]: 0)
+  /// Points scored per scan: an even stride subsample of the voxel-filtered
+  /// points (0 = all). s_W is a mean of per-scan means; ~1000 points estimate
+  /// each to about ±0.01 (c_p has σ ≲ 0.4), and every hypothesis is scored on
+  /// the same points, so their ranking is not affected by the subsample.
+  int max_points_per_scan = 1000;
 };
 template <class V>
 void describe(V& v, PlausibilityConfig& c) {
@@ -61,6 +66,9 @@ void describe(V& v, PlausibilityConfig& c) {
   v.field("intersection_margin_m", c.intersection_margin_m,
           "model must exceed the ray height by this to count as intersection [m] ([P]: 0)")
       .range(0.0, 100.0);
+  v.field("max_points_per_scan", c.max_points_per_scan,
+          "score at most this many voxel-filtered points per scan (even stride subsample; 0 = all)")
+      .range(0, 100000000);
 }
 
 /// One scan of a local map: sensor origin and points, both in the local map's frame.
@@ -93,6 +101,11 @@ struct PlausibilityResult {
 
 /// Keeps one point per occupied voxel (the first, in input order), NaN dropped.
 std::vector<Eigen::Vector3f> voxel_filter(const std::vector<Eigen::Vector3f>& points, double voxel_m);
+
+/// The points of one scan as scored: voxel_filter(points, voxel_m), then an
+/// even stride subsample down to max_points_per_scan (deterministic).
+std::vector<Eigen::Vector3f> scoring_points(const std::vector<Eigen::Vector3f>& points,
+                                            const PlausibilityConfig& config);
 
 /// s_W of the local map placed by T_map_local. Scans should already be voxel
 /// filtered (voxel_filter, once per local map: it does not depend on the pose).

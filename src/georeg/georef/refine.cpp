@@ -117,7 +117,7 @@ LocalMapRefinement refine_local_map(const odometry::LocalMap& W, const RefineInp
   for (const auto& s : W.scans) {
     ScanRays rays;
     rays.origin = s.origin_odom;
-    rays.points = voxel_filter(s.points_odom, cfg.plausibility.voxel_m);
+    rays.points = scoring_points(s.points_odom, cfg.plausibility);
     for (const auto& p : rays.points) {
       const Eigen::Vector3d q = T_map_odom * p.cast<double>();
       ++n_points;
