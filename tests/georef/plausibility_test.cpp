@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
+
 using georeg::georef::PlausibilityConfig;
 using georeg::georef::score_point;
 using georeg::model::HeightMap;
@@ -115,4 +118,33 @@ TEST(VoxelFilter, KeepsOnePointPerVoxelAndDropsNaN) {
                                       {std::nanf(""), 0.f, 0.f}, {-0.1f, 0.1f, 0.1f}};
   const auto out = georeg::georef::voxel_filter(pts, 0.5);
   EXPECT_EQ(out.size(), 3u);
+}
+
+TEST(Plausibility, BlockSkippingGivesExactlyThePlainScores) {
+  // Buildings of several heights, an empty (NaN) patch, random rays from
+  // sensors above and below roof height: passing over blocks must not change
+  // a single term of any point.
+  auto map = make_map(10.0, 15.0, -5.0, 5.0, 8.0f);
+  for (int iy = 40; iy < 60; ++iy)
+    for (int ix = 20; ix < 36; ++ix) map.data()[static_cast<std::size_t>(iy) * map.nx() + ix] = 3.0f;
+  for (int iy = 5; iy < 9; ++iy)
+    for (int ix = 100; ix < 110; ++ix) map.data()[static_cast<std::size_t>(iy) * map.nx() + ix] = std::nanf("");
+  const auto blocks = georeg::georef::height_map_blocks(map);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> ux(-9.9, 29.9), uy(-9.9, 9.9), uz(-0.5, 12.0);
+  const PlausibilityConfig cfg;
+  int hits = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const Vector3d o(ux(rng), uy(rng), uz(rng) + 2.0), p(ux(rng), uy(rng), uz(rng));
+    const auto a = score_point(map, o, p, cfg);
+    const auto b = score_point(map, o, p, cfg, &blocks);
+    ASSERT_EQ(a.outside_map, b.outside_map) << k;
+    ASSERT_EQ(a.interior, b.interior) << k;
+    ASSERT_EQ(a.c_ray, b.c_ray) << k;
+    ASSERT_EQ(a.c_hit, b.c_hit) << k;
+    ASSERT_EQ(a.d_pm, b.d_pm) << k;
+    ASSERT_EQ(a.d_p, b.d_p) << k;
+    hits += (a.c_hit == 1.0);
+  }
+  EXPECT_GT(hits, 50);  // the random rays include hits (ends on the model), not only misses
 }

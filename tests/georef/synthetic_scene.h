@@ -24,6 +24,7 @@ struct Scene {
   std::vector<Box> boxes;
   bool corridor = false;  // walls at y = +-6, all along x
   bool ground = true;
+  double half_extent = 40.0;  // the ground covers [-half_extent, half_extent]^2
 
   double height(double x, double y) const {
     double h = ground ? 0.0 : std::nan("");
@@ -37,8 +38,8 @@ struct Scene {
   // Dense samples of the scene surfaces (the "model cloud").
   std::vector<Vector3d> samples(double step) const {
     std::vector<Vector3d> out;
-    for (double x = -40; x < 40; x += step) {
-      for (double y = -40; y < 40; y += step) {
+    for (double x = -half_extent; x < half_extent; x += step) {
+      for (double y = -half_extent; y < half_extent; y += step) {
         const double h = height(x, y);
         if (!std::isnan(h)) out.emplace_back(x, y, h);
       }
@@ -68,7 +69,8 @@ struct Scene {
 };
 
 inline model::HeightMap rasterize(const Scene& s) {
-  model::HeightMap m(-40.0, -40.0, 0.25, 320, 320);
+  const int n = static_cast<int>(std::lround(2.0 * s.half_extent / 0.25));
+  model::HeightMap m(-s.half_extent, -s.half_extent, 0.25, n, n);
   for (int iy = 0; iy < m.ny(); ++iy) {
     for (int ix = 0; ix < m.nx(); ++ix) {
       m.data()[static_cast<std::size_t>(iy) * m.nx() + ix] = float(s.height(m.center_x(ix), m.center_y(iy)));
@@ -87,13 +89,54 @@ inline std::vector<Vector3d> cast_scan(const Scene& s, const Vector3d& o, std::m
       const Vector3d d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
       for (double r = 0.5; r < 35.0; r += 0.02) {
         const Vector3d p = o + r * d;
-        if (std::abs(p.x()) >= 40 || std::abs(p.y()) >= 40) break;
+        if (std::abs(p.x()) >= s.half_extent || std::abs(p.y()) >= s.half_extent) break;
         const double h = s.height(p.x(), p.y());
         if (!std::isnan(h) && p.z() <= h) {
           pts.push_back(o + (r - 0.01 + noise(rng)) * d);  // mid of the last 2 cm step
           break;
         }
       }
+    }
+  }
+  return pts;
+}
+
+// A spinning-LiDAR scan with exact ray casting (ground plane and boxes, no
+// corridor): `rings` beams evenly over [el_min_deg, el_max_deg], `columns`
+// azimuths, returns up to max_range_m with 2 cm range noise (map frame).
+inline std::vector<Vector3d> cast_scan_exact(const Scene& s, const Vector3d& o, int rings, int columns,
+                                             double el_min_deg, double el_max_deg, double max_range_m,
+                                             std::mt19937& rng) {
+  std::normal_distribution<double> noise(0.0, 0.02);
+  std::vector<Vector3d> pts;
+  for (int c = 0; c < columns; ++c) {
+    const double az = 2.0 * M_PI * c / columns;
+    for (int r = 0; r < rings; ++r) {
+      const double el = (el_min_deg + (el_max_deg - el_min_deg) * r / std::max(rings - 1, 1)) * M_PI / 180.0;
+      const Vector3d d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+      double t_best = max_range_m;
+      if (s.ground && d.z() < 0.0) t_best = std::min(t_best, -o.z() / d.z());
+      for (const auto& b : s.boxes) {  // slab test against [x0,x1] x [y0,y1] x [0,h]
+        double t0 = 0.0, t1 = t_best;
+        const double lo[3] = {b.x0, b.y0, 0.0}, hi[3] = {b.x1, b.y1, b.h};
+        bool miss = false;
+        for (int k = 0; k < 3 && !miss; ++k) {
+          if (std::abs(d[k]) < 1e-12) {
+            miss = o[k] < lo[k] || o[k] > hi[k];
+            continue;
+          }
+          double ta = (lo[k] - o[k]) / d[k], tb = (hi[k] - o[k]) / d[k];
+          if (ta > tb) std::swap(ta, tb);
+          t0 = std::max(t0, ta);
+          t1 = std::min(t1, tb);
+          miss = t0 > t1;
+        }
+        if (!miss && t0 > 0.0) t_best = std::min(t_best, t0);
+      }
+      if (t_best >= max_range_m) continue;
+      const Vector3d p = o + (t_best + noise(rng)) * d;
+      if (std::abs(p.x()) >= s.half_extent || std::abs(p.y()) >= s.half_extent) continue;
+      pts.push_back(p);
     }
   }
   return pts;

@@ -262,6 +262,7 @@ TEST(Config, DescribeListsEveryTunable) {
   const std::vector<std::string> expected = {
       "cell_sizes_m", "min_points", "min_sigma_rel", "min_eigen_ratio",
       "association.type", "association.neighbourhood", "association.min_responsibility",
+      "association.plane_ratio",
       "kernel.type", "kernel.scale",
       "lm.max_iterations", "lm.max_lambda_tries", "lm.initial_lambda", "lm.lambda_up",
       "lm.lambda_down", "lm.step_tolerance_translation", "lm.step_tolerance_rotation_rad_per_m",

@@ -65,6 +65,29 @@ TEST(Registration, SoftAssociationRecoversKnownOffset) {
   EXPECT_LT(translational_condition_number(r.information), 100.0);
 }
 
+TEST(Registration, PlaneWeightingRecoversKnownOffsetWithRankOneWeights) {
+  const auto T_true = make_pose({0.4, -0.3, 0.2}, 1.0, -1.5, 3.0);
+  const Fixture f = make_fixture(city_block(), T_true);
+  RegistrationConfig cfg;
+  cfg.association.plane_ratio = 0.1;
+  const auto r = register_surfels(f.model, f.scene, Eigen::Isometry3d::Identity(), cfg);
+  expect_recovered(r, T_true, 0.01, 0.05);
+  // At the optimum, a pair with a planar model surfel weighs only the normal
+  // distance: W = n nᵀ / (nᵀ C n) has rank one and ignores in-plane offsets.
+  const std::size_t fine = f.model.num_levels() - 1;
+  const auto assoc = associate(f.scene.surfels(fine), f.model, fine, r.T_model_scene, cfg.association);
+  std::size_t planar = 0;
+  for (const auto& a : assoc) {
+    const Surfel& m = f.model.surfels(fine)[a.model];
+    if (!(m.eigenvalues(0) <= 0.1 * m.eigenvalues(1))) continue;
+    ++planar;
+    const Eigen::Vector3d t = m.normal.unitOrthogonal();
+    EXPECT_NEAR((a.W * t).norm(), 0.0, 1e-9 * a.W.norm());
+    EXPECT_GT(m.normal.dot(a.W * m.normal), 0.0);
+  }
+  EXPECT_GT(planar, 100u);
+}
+
 TEST(Registration, HardAssociationRecoversKnownOffset) {
   const auto T_true = make_pose({-0.5, 0.1, -0.1}, -0.5, 0.5, -3.0);
   const Fixture f = make_fixture(city_block(), T_true);

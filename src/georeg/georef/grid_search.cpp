@@ -137,6 +137,8 @@ RefinementResult refine_local_map(const surfel::SurfelMap& model_surfels, const 
     if (!finest) {
       cfg.lm = grid.coarse_lm;
       cfg.association.neighbourhood = grid.coarse_neighbourhood;
+    } else {
+      cfg.association.plane_ratio = grid.fine_plane_ratio;
     }
     out.n_per_level.push_back(unique.size());
     tbb::parallel_for(std::size_t(0), unique.size(), [&](std::size_t i) {
@@ -166,9 +168,12 @@ RefinementResult refine_local_map(const surfel::SurfelMap& model_surfels, const 
   }
   // [P] III-D: plausibility of every distinct local minimum.
   const double t_score = watch.milliseconds();
+  HeightMapBlocks own_blocks;
+  if (!local.height_blocks) own_blocks = height_map_blocks(height_map);
+  const HeightMapBlocks* blocks = local.height_blocks ? local.height_blocks : &own_blocks;
   tbb::parallel_for(std::size_t(0), unique.size(), [&](std::size_t i) {
     unique[i].plausibility =
-        plausibility_score(height_map, local.scans, unique[i].registration.T_model_scene, plaus);
+        plausibility_score(height_map, local.scans, unique[i].registration.T_model_scene, plaus, blocks);
   });
   std::stable_sort(unique.begin(), unique.end(), [](const Hypothesis& a, const Hypothesis& b) {
     return a.plausibility.s_W > b.plausibility.s_W;

@@ -62,6 +62,9 @@ struct GridSearchConfig {
   surfel::LevenbergMarquardtConfig coarse_lm = grid_search_default_coarse_lm();
   /// Candidate cells of the coarse levels (the finest uses registration.association).
   surfel::Neighbourhood coarse_neighbourhood = surfel::Neighbourhood::kCells27;
+  /// Finest level: point-to-plane weighting of planar model surfels
+  /// (surfel::AssociationConfig::plane_ratio; 0 = D2D as on the coarse levels).
+  double fine_plane_ratio = 0.0;
   surfel::RegistrationConfig registration;
 };
 template <class V>
@@ -84,6 +87,9 @@ void describe(V& v, GridSearchConfig& c) {
             "Levenberg-Marquardt of the coarse levels (only has to reach the next level's basin)");
   v.field("coarse_neighbourhood", c.coarse_neighbourhood,
           "candidate model cells on the coarse levels: cells27 (MARS) or cells8 (nearest 2x2x2, ~3x faster, finds other local minima)");
+  v.field("fine_plane_ratio", c.fine_plane_ratio,
+          "finest level: only the normal distance to planar model surfels (lambda0 <= ratio * lambda1) "
+          "counts; 0 = D2D").range(0.0, 1.0);
   v.section("registration", c.registration, "registration of the local map against the model (MARS)");
 }
 
@@ -108,6 +114,9 @@ struct LocalMapInput {
   Eigen::Isometry3d T_map_local_init = Eigen::Isometry3d::Identity();  ///< initial pose ([P] III-C)
   Eigen::Vector3d center_local = Eigen::Vector3d::Zero();  ///< yaw hypotheses rotate about this point
   bool search_yaw = false;  ///< resolved yaw search (no magnetometer)
+  /// height_map_blocks() of the height map, to share it across local maps
+  /// (null: refine_local_map builds it).
+  const HeightMapBlocks* height_blocks = nullptr;
 };
 
 struct Hypothesis {

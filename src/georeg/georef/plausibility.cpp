@@ -22,8 +22,28 @@ struct RayGeometry {
 
 }  // namespace
 
+HeightMapBlocks height_map_blocks(const model::HeightMap& map, int shift) {
+  HeightMapBlocks b;
+  b.shift = shift;
+  const int n = 1 << shift;
+  b.nbx = (map.nx() + n - 1) / n;
+  b.nby = (map.ny() + n - 1) / n;
+  b.max.assign(static_cast<std::size_t>(b.nbx) * static_cast<std::size_t>(b.nby),
+               -std::numeric_limits<float>::infinity());
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int iy = 0; iy < b.nby * n; ++iy) {
+    for (int ix = 0; ix < b.nbx * n; ++ix) {
+      float& m = b.max[static_cast<std::size_t>(iy >> shift) * b.nbx + (ix >> shift)];
+      const float h = map.height(ix, iy);  // NaN beyond the map: the block is never passed over
+      if (std::isnan(h) || std::isnan(m)) m = nan;
+      else m = std::max(m, h);
+    }
+  }
+  return b;
+}
+
 PointScore score_point(const model::HeightMap& map, const Eigen::Vector3d& o, const Eigen::Vector3d& p,
-                       const PlausibilityConfig& cfg) {
+                       const PlausibilityConfig& cfg, const HeightMapBlocks* blocks) {
   PointScore s;
   const double length = (p - o).norm();
   RayGeometry ray{o.head<2>(), (p - o).head<2>(), (p - o).head<2>().squaredNorm()};
@@ -48,7 +68,34 @@ PointScore score_point(const model::HeightMap& map, const Eigen::Vector3d& o, co
   bool left_map = false;
   const bool single_cell = (oix == eix && oiy == eiy);
   const double early_exit_m = std::max(cfg.theta_m, cfg.window_depth_m);
+  // Passing over blocks: a block whose highest cell stays below the ray over
+  // the whole stretch of the ray that can cross it (±dt_block around the
+  // current cell), that holds no empty cell, not p's cell and no cell within
+  // theta of d_p, changes nothing: its cells are walked without reading them.
+  const int shift = blocks ? blocks->shift : 0;
+  const int pbx = pix >> shift, pby = piy >> shift;
+  const double dt_block =
+      ray.len2 > 0.0 ? std::sqrt(2.0) * double(1 << shift) * map.cell_size() / std::sqrt(ray.len2) : 0.0;
+  int skip_bx = std::numeric_limits<int>::min(), skip_by = 0;
   model::HeightMap::for_each_cell_on_line(oix, oiy, eix, eiy, [&](int ix, int iy) {
+    if (blocks) {
+      const int bx = ix >> shift, by = iy >> shift;
+      if (bx == skip_bx && by == skip_by) return true;
+      if (std::isnan(t_hit) && !single_cell && (bx != pbx || by != pby)) {
+        const float bm = blocks->at(bx, by);
+        if (!std::isnan(bm)) {
+          const double t = ray.t_of(map, ix, iy);
+          const double t0 = t - dt_block, t1 = t + dt_block;
+          const double h_r_min = std::min(o.z() + t0 * (p.z() - o.z()), o.z() + t1 * (p.z() - o.z()));
+          const bool away = t1 * length < s.d_p - cfg.theta_m || t0 * length > s.d_p + cfg.theta_m;
+          if (away && double(bm) <= h_r_min + cfg.intersection_margin_m) {
+            skip_bx = bx;
+            skip_by = by;
+            return true;
+          }
+        }
+      }
+    }
     if (!single_cell && ix == oix && iy == oiy) return true;  // the sensor's own cell
     const float hm = map.height(ix, iy);
     if (std::isnan(hm)) {
@@ -122,7 +169,7 @@ std::vector<Eigen::Vector3f> scoring_points(const std::vector<Eigen::Vector3f>& 
 
 PlausibilityResult plausibility_score(const model::HeightMap& map, const std::vector<ScanRays>& scans,
                                       const Eigen::Isometry3d& T_map_local,
-                                      const PlausibilityConfig& cfg) {
+                                      const PlausibilityConfig& cfg, const HeightMapBlocks* blocks) {
   PlausibilityResult r;
   double sum_scans = 0.0, sum_ray = 0.0, sum_hit = 0.0;
   for (const auto& scan : scans) {
@@ -130,7 +177,7 @@ PlausibilityResult plausibility_score(const model::HeightMap& map, const std::ve
     double sum = 0.0;
     std::size_t n = 0;
     for (const auto& pf : scan.points) {
-      const PointScore s = score_point(map, o, T_map_local * pf.cast<double>(), cfg);
+      const PointScore s = score_point(map, o, T_map_local * pf.cast<double>(), cfg, blocks);
       if (s.outside_map) {
         ++r.outside;
         continue;

@@ -35,6 +35,7 @@
 #include <Eigen/Geometry>
 
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 #include "georeg/model/height_map.h"
@@ -85,9 +86,24 @@ struct PointScore {
   bool outside_map = false;      ///< the point or its ray leaves the height map: not scored
 };
 
-/// Scores one ray o → p (map frame).
+/// Maximum model height per block of 2^shift × 2^shift height-map cells
+/// (NaN when the block holds an empty cell or leaves the map). Lets the ray
+/// traversal pass over blocks that lie wholly below the ray without reading
+/// their cells; the scores are exactly those of the plain traversal.
+struct HeightMapBlocks {
+  int shift = 3;      ///< block = 8 x 8 cells
+  int nbx = 0, nby = 0;
+  std::vector<float> max;  ///< row-major, nbx × nby
+  float at(int bx, int by) const {
+    return bx >= 0 && by >= 0 && bx < nbx && by < nby ? max[static_cast<std::size_t>(by) * nbx + bx]
+                                                       : std::numeric_limits<float>::quiet_NaN();
+  }
+};
+HeightMapBlocks height_map_blocks(const model::HeightMap& map, int shift = 3);
+
+/// Scores one ray o → p (map frame). `blocks` (of `map`) only speeds it up.
 PointScore score_point(const model::HeightMap& map, const Eigen::Vector3d& o, const Eigen::Vector3d& p,
-                       const PlausibilityConfig& config);
+                       const PlausibilityConfig& config, const HeightMapBlocks* blocks = nullptr);
 
 struct PlausibilityResult {
   double s_W = 0.0;          ///< [P] eq. (4); 0 when nothing could be scored
@@ -111,6 +127,6 @@ std::vector<Eigen::Vector3f> scoring_points(const std::vector<Eigen::Vector3f>& 
 /// filtered (voxel_filter, once per local map: it does not depend on the pose).
 PlausibilityResult plausibility_score(const model::HeightMap& map, const std::vector<ScanRays>& scans,
                                       const Eigen::Isometry3d& T_map_local,
-                                      const PlausibilityConfig& config);
+                                      const PlausibilityConfig& config, const HeightMapBlocks* blocks = nullptr);
 
 }  // namespace georeg::georef

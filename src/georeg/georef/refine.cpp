@@ -110,6 +110,7 @@ LocalMapRefinement refine_local_map(const odometry::LocalMap& W, const RefineInp
   // Scans for s_W, voxel filtered once ([P] III-D), and the extent check.
   LocalMapInput local;
   local.surfels = &W.surfels;
+  local.height_blocks = in.height_blocks;
   local.T_map_local_init = T_map_odom;
   local.center_local = W.center_odom;
   local.search_yaw = search_yaw && grid.yaw_range_deg > 0.0;

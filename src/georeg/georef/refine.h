@@ -102,6 +102,7 @@ std::vector<MapFix> gnss_to_map_fixes(const std::vector<sensors::GnssFix>& fixes
 struct RefineInputs {
   const surfel::SurfelMap* model_surfels = nullptr;
   const model::HeightMap* height_map = nullptr;
+  const HeightMapBlocks* height_blocks = nullptr;    ///< height_map_blocks(*height_map), optional (speed only)
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< model map origin in the world CRS
   std::vector<MapFix> fixes;                         ///< gnss_to_map_fixes, sorted by t
   std::vector<sensors::AttitudeSample> attitude;     ///< attitude.csv (body -> ENU)

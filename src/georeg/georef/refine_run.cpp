@@ -36,6 +36,8 @@ RefineRunSummary run_refine(const io::Dataset& ds, const model::BuiltModel& mode
   RefineInputs in;
   in.model_surfels = &model.surfels;
   in.height_map = &model.height_map;
+  const HeightMapBlocks height_blocks = height_map_blocks(model.height_map);
+  in.height_blocks = &height_blocks;
   in.origin = model.origin;
   in.attitude = ds.attitude;
   in.has_magnetometer = ds.info.attitude.has_magnetometer;

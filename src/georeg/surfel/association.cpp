@@ -39,6 +39,11 @@ void associate_one(std::uint32_t si, const Surfel& s, const SurfelMap& model, st
     const Eigen::Matrix3d W = C.inverse();
     const Eigen::Vector3d r = q - m.mean;
     const double e2 = r.dot(W * r);
+    if (cfg.plane_ratio > 0.0 && m.eigenvalues(0) <= cfg.plane_ratio * m.eigenvalues(1)) {
+      const double var_n = m.normal.dot(C * m.normal);  // > 0: C is SPD
+      cand.push_back({mi, -0.5 * e2 - 0.5 * std::log(det), m.normal * m.normal.transpose() / var_n});
+      continue;
+    }
     cand.push_back({mi, -0.5 * e2 - 0.5 * std::log(det), W});
   }
   if (cand.empty()) return;

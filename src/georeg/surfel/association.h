@@ -33,6 +33,10 @@ struct AssociationConfig {
   AssociationType type = AssociationType::kSoft;
   Neighbourhood neighbourhood = Neighbourhood::kCells27;
   double min_responsibility = 0.02;
+  /// Point-to-plane weighting: for a planar model surfel (λ0 ≤ plane_ratio · λ1)
+  /// the factor weight is W = n nᵀ / (nᵀ C n) (normal distance only) instead of
+  /// C⁻¹; the responsibilities still use C. 0 = off (plain D2D).
+  double plane_ratio = 0.0;
 };
 
 template <class V>
@@ -46,6 +50,10 @@ void describe(V& v, AssociationConfig& c) {
   v.field("min_responsibility", c.min_responsibility,
           "soft association: drop mixture components with responsibility below this")
       .range(0.0, 1.0);
+  v.field("plane_ratio", c.plane_ratio,
+          "point-to-plane weighting of planar model surfels (lambda0 <= ratio * lambda1): only the "
+          "normal distance counts (the in-plane offset of two cell means is a sampling artefact); 0 = D2D")
+      .range(0.0, 1.0);
 }
 
 /// One scene-surfel ↔ model-surfel pair.
@@ -53,7 +61,8 @@ struct Association {
   std::uint32_t scene = 0;  ///< index into the scene surfel list
   std::uint32_t model = 0;  ///< index into model.surfels(level)
   double weight = 1.0;      ///< responsibility w_j (1 for hard association)
-  Eigen::Matrix3d W;        ///< (Σ_m + R Σ_s Rᵀ)⁻¹ at association time (fixed while optimising)
+  Eigen::Matrix3d W;        ///< (Σ_m + R Σ_s Rᵀ)⁻¹ at association time (fixed while optimising),
+                            ///< or n nᵀ / (nᵀ C n) with plane_ratio
 };
 
 /// Associates `scene` (scene frame; uses mean and cov_reg) with model.surfels(model_level)
