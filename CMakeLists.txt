@@ -41,6 +41,12 @@ if(GEOREG_SANITIZE)
   endif()
 endif()
 
+# GCC 12 reports a false -Wrestrict inside libstdc++'s std::string operator+ at -O3 when a unity
+# batch inlines a test's string concatenations (GCC PR 105651, fixed in GCC 13): disabled there (ASan checks real overlaps).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(TBB REQUIRED)

@@ -58,8 +58,14 @@ function(georeg_test NAME)
       GEOREG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       GEOREG_BINARY_DIR="${PROJECT_BINARY_DIR}")
   target_link_libraries(test_${NAME} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main)
+  # Flight tests share one simulated `ci` flight in the build tree (simulated by
+  # whichever runs first): they hold a lock so ctest -j never runs two at once.
+  set(lock)
+  if(T_FLIGHT)
+    set(lock RESOURCE_LOCK sim_ci)
+  endif()
   gtest_discover_tests(test_${NAME} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS "${label};${NAME}")
+                       PROPERTIES LABELS "${label};${NAME}" ${lock})
 endfunction()
 
 # georeg_bench(NAME SOURCES ... DEPS ...): one Google Benchmark executable bench_<NAME>.

@@ -40,7 +40,7 @@ M4 expm(const M4& A) {
   return E;
 }
 
-std::vector<double> test_angles() { return {0.0, 1e-9, 1e-5, 0.05, 0.299, 0.301, 0.5, 2.0, M_PI - 1e-3}; }
+std::vector<double> se3_test_angles() { return {0.0, 1e-9, 1e-5, 0.05, 0.299, 0.301, 0.5, 2.0, M_PI - 1e-3}; }
 
 TEST(Se3, TangentOrderingIsTranslationFirst) {
   V6 xi = V6::Zero();
@@ -56,7 +56,7 @@ TEST(Se3, TangentOrderingIsTranslationFirst) {
 }
 
 TEST(Se3, ExpMatchesMatrixExponentialAndLogInverts) {
-  for (double angle : test_angles()) {
+  for (double angle : se3_test_angles()) {
     for (int rep = 0; rep < 4; ++rep) {
       const V6 xi = random_twist(angle, 5.0);
       const SE3d T = se3::exp(xi);
@@ -91,7 +91,7 @@ TEST(Se3, AdjointConjugatesExp) {
 }
 
 TEST(Se3, JacobiansMatchFiniteDifferences) {
-  for (double angle : test_angles()) {
+  for (double angle : se3_test_angles()) {
     for (int rep = 0; rep < 3; ++rep) {
       const V6 xi = random_twist(angle, 3.0);
       const SE3d E = se3::exp(xi), Ei = E.inverse();

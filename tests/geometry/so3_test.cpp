@@ -16,7 +16,7 @@ using V = Eigen::Vector3d;
 using M3 = Eigen::Matrix3d;
 
 /// Angles from exactly 0 over the Taylor threshold up to pi.
-std::vector<double> test_angles() {
+std::vector<double> so3_test_angles() {
   return {0.0, 1e-12, 1e-9, 1e-6, 0.5 * so3::kSmallAngle, 2.0 * so3::kSmallAngle, 1e-3, 0.1, 1.0,
           2.0, 3.0, M_PI - 1e-3, M_PI - 1e-6};
 }
@@ -36,7 +36,7 @@ TEST(So3, HatVee) {
 }
 
 TEST(So3, ExpMatchesRodriguesAndLogInverts) {
-  for (double angle : test_angles()) {
+  for (double angle : so3_test_angles()) {
     for (int rep = 0; rep < 5; ++rep) {
       const V phi = test::random_rotvec(angle);
       const Q q = so3::exp(phi);
@@ -83,7 +83,7 @@ TEST(So3, AdjointConjugatesExp) {
 }
 
 TEST(So3, JacobiansMatchFiniteDifferences) {
-  for (double angle : test_angles()) {
+  for (double angle : so3_test_angles()) {
     for (int rep = 0; rep < 3; ++rep) {
       const V phi = test::random_rotvec(angle);
       const Q E = so3::exp(phi);

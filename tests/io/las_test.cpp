@@ -1,6 +1,7 @@
 // LAS reader/writer: files assembled byte by byte from the LAS 1.4 R15 tables
 // (independent of our writer), round trips of every version/format pair,
 // header fields the writer must set, streaming, and one test per bad input.
+#include "common/expect_input_error.h"
 #include "georeg/io/las.h"
 
 #include <gtest/gtest.h>
@@ -16,17 +17,7 @@
 namespace georeg::io {
 namespace {
 
-template <class F>
-void expect_input_error(F f, const std::string& source, const std::string& where, const std::string& what) {
-  try {
-    f();
-    FAIL() << "no InputError thrown (expected " << where << ": " << what << ")";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.source(), source) << e.what();
-    EXPECT_NE(e.where().find(where), std::string::npos) << e.what();
-    EXPECT_NE(e.message().find(what), std::string::npos) << e.what();
-  }
-}
+using georeg::testing::expect_input_error;
 
 /// Little-endian byte string builder with patching at absolute offsets.
 struct Bytes {
@@ -83,7 +74,7 @@ Bytes spec_header(int minor, int format, std::uint16_t record_length, std::uint6
   return b;
 }
 
-LasFile parse(const std::string& bytes, const std::string& name = "mem.las") {
+LasFile parse_las(const std::string& bytes, const std::string& name = "mem.las") {
   std::istringstream in(bytes);
   return read_las(in, name);
 }
@@ -112,7 +103,7 @@ TEST(Las, HandMadeLas12Format1) {
   b.put<std::uint8_t>(0);
   b.put<std::uint16_t>(0);
   b.put<double>(0.5);
-  const LasFile f = parse(b.s);
+  const LasFile f = parse_las(b.s);
   EXPECT_EQ(f.header.version_minor, 2);
   EXPECT_EQ(f.header.point_format, 1);
   EXPECT_EQ(f.header.point_count, 2u);
@@ -166,7 +157,7 @@ TEST(Las, HandMadeLas14Format7WithWktVlr) {
   b.put<std::uint16_t>(2);
   b.put<std::uint16_t>(65535);
   b.put<std::uint32_t>(0xDEADBEEF);                     // extra bytes
-  const LasFile f = parse(b.s, "v14.las");
+  const LasFile f = parse_las(b.s, "v14.las");
   EXPECT_EQ(f.header.wkt, wkt);
   EXPECT_EQ(f.header.global_encoding & 0x10, 0x10);
   ASSERT_EQ(f.header.vlrs.size(), 1u);
@@ -224,7 +215,7 @@ TEST_P(LasRoundTrip, EveryAttributeSurvives) {
   o.point_format = format;
   std::stringstream ss;
   write_las(ss, p, o);
-  const LasFile f = parse(ss.str());
+  const LasFile f = parse_las(ss.str());
   EXPECT_EQ(f.header.version_minor, minor);
   EXPECT_EQ(f.header.point_format, format);
   EXPECT_EQ(f.header.point_count, 500u);
@@ -294,7 +285,7 @@ TEST(Las, WriterHeaderFieldsForLas14) {
   EXPECT_EQ(u16(375 + 18), 2112);
   EXPECT_EQ(s.substr(375 + 54, o.wkt.size()), o.wkt);
   EXPECT_EQ(u32(96), s.size() - 1000 * 30);  // point data right after the VLRs
-  const LasFile f = parse(s);
+  const LasFile f = parse_las(s);
   EXPECT_EQ(f.header.wkt, o.wkt);
   EXPECT_EQ(f.header.epsg, 25832);
   EXPECT_NEAR(f.points.xyz[17].x(), 355999.9996, 0.5e-3);
@@ -305,7 +296,7 @@ TEST(Las, StreamingChunksEqualTheWholeRead) {
   std::stringstream ss;
   write_las(ss, p);
   const std::string bytes = ss.str();
-  const LasFile whole = parse(bytes);
+  const LasFile whole = parse_las(bytes);
   std::istringstream in(bytes);
   LasReader reader(in, "stream.las");
   EXPECT_EQ(reader.points_left(), 10000u);
@@ -379,7 +370,7 @@ TEST(Las, WriterRejectsWhatItCannotStore) {
 TEST(Las, EmptyFileRoundTrips) {
   std::stringstream ss;
   write_las(ss, LasPoints{});
-  const LasFile f = parse(ss.str());
+  const LasFile f = parse_las(ss.str());
   EXPECT_EQ(f.header.point_count, 0u);
   EXPECT_EQ(f.points.size(), 0u);
 }
@@ -399,51 +390,51 @@ std::string patched(std::string s, std::size_t at, T v) {
 
 TEST(LasErrors, SignatureVersionAndHeaderSize) {
   const std::string g = good_file();
-  expect_input_error([&] { parse("LASX" + g.substr(4), "sig.las"); }, "sig.las", "byte 0", "expected 'LASF'");
-  expect_input_error([&] { parse("", "e.las"); }, "e.las", "byte 0", "unexpected end of file");
-  expect_input_error([&] { parse(g.substr(0, 100), "short.las"); }, "short.las", "byte 4", "227");
-  expect_input_error([&] { parse(patched<std::uint8_t>(g, 25, 7), "v.las"); }, "v.las", "byte 24", "version 1.7");
-  expect_input_error([&] { parse(patched<std::uint8_t>(g, 24, 2), "v.las"); }, "v.las", "byte 24", "version 2.4");
-  expect_input_error([&] { parse(patched<std::uint16_t>(g, 94, 300), "hs.las"); }, "hs.las", "byte 94",
+  expect_input_error([&] { parse_las("LASX" + g.substr(4), "sig.las"); }, "sig.las", "byte 0", "expected 'LASF'");
+  expect_input_error([&] { parse_las("", "e.las"); }, "e.las", "byte 0", "unexpected end of file");
+  expect_input_error([&] { parse_las(g.substr(0, 100), "short.las"); }, "short.las", "byte 4", "227");
+  expect_input_error([&] { parse_las(patched<std::uint8_t>(g, 25, 7), "v.las"); }, "v.las", "byte 24", "version 1.7");
+  expect_input_error([&] { parse_las(patched<std::uint8_t>(g, 24, 2), "v.las"); }, "v.las", "byte 24", "version 2.4");
+  expect_input_error([&] { parse_las(patched<std::uint16_t>(g, 94, 300), "hs.las"); }, "hs.las", "byte 94",
                      "smaller than the 375 bytes");
 }
 
 TEST(LasErrors, PointFormatAndRecordLength) {
   const std::string g = good_file();
-  expect_input_error([&] { parse(patched<std::uint8_t>(g, 104, 4), "f.las"); }, "f.las", "byte 104",
+  expect_input_error([&] { parse_las(patched<std::uint8_t>(g, 104, 4), "f.las"); }, "f.las", "byte 104",
                      "format 4 is not supported");
-  expect_input_error([&] { parse(patched<std::uint8_t>(g, 104, 128 + 6), "laz.las"); }, "laz.las", "byte 104",
+  expect_input_error([&] { parse_las(patched<std::uint8_t>(g, 104, 128 + 6), "laz.las"); }, "laz.las", "byte 104",
                      "LAZ");
-  expect_input_error([&] { parse(patched<std::uint16_t>(g, 105, 29), "rl.las"); }, "rl.las", "byte 105",
+  expect_input_error([&] { parse_las(patched<std::uint16_t>(g, 105, 29), "rl.las"); }, "rl.las", "byte 105",
                      "record length 29 is smaller than the 30 bytes of point format 6");
   // Format 6 in a LAS 1.2 file.
   std::stringstream ss;
   LasWriteOptions o;
   o.version_minor = 2;
   write_las(ss, random_points(2, 1, false, false, false, true), o);
-  expect_input_error([&] { parse(patched<std::uint8_t>(ss.str(), 104, 6), "f6.las"); }, "f6.las", "byte 104",
+  expect_input_error([&] { parse_las(patched<std::uint8_t>(ss.str(), 104, 6), "f6.las"); }, "f6.las", "byte 104",
                      "needs LAS 1.4");
 }
 
 TEST(LasErrors, OffsetsAndCountsAgainstTheFileSize) {
   const std::string g = good_file();
-  expect_input_error([&] { parse(patched<std::uint32_t>(g, 96, 1u << 30), "off.las"); }, "off.las", "byte 96",
+  expect_input_error([&] { parse_las(patched<std::uint32_t>(g, 96, 1u << 30), "off.las"); }, "off.las", "byte 96",
                      "beyond the end of the file");
-  expect_input_error([&] { parse(patched<std::uint32_t>(g, 96, 100), "in.las"); }, "in.las", "byte 96",
+  expect_input_error([&] { parse_las(patched<std::uint32_t>(g, 96, 100), "in.las"); }, "in.las", "byte 96",
                      "inside the header");
-  expect_input_error([&] { parse(patched<std::uint64_t>(g, 247, 11), "cnt.las"); }, "cnt.las", "byte 96",
+  expect_input_error([&] { parse_las(patched<std::uint64_t>(g, 247, 11), "cnt.las"); }, "cnt.las", "byte 96",
                      "truncated or wrong point count");
-  expect_input_error([&] { parse(g.substr(0, g.size() - 1), "tr.las"); }, "tr.las", "byte 96", "truncated");
-  expect_input_error([&] { parse(patched<std::uint64_t>(g, 247, ~std::uint64_t{0}), "of.las"); }, "of.las",
+  expect_input_error([&] { parse_las(g.substr(0, g.size() - 1), "tr.las"); }, "tr.las", "byte 96", "truncated");
+  expect_input_error([&] { parse_las(patched<std::uint64_t>(g, 247, ~std::uint64_t{0}), "of.las"); }, "of.las",
                      "byte 107", "overflows");
-  expect_input_error([&] { parse(patched<std::uint32_t>(g, 107, 9), "leg.las"); }, "leg.las", "byte 107",
+  expect_input_error([&] { parse_las(patched<std::uint32_t>(g, 107, 9), "leg.las"); }, "leg.las", "byte 107",
                      "legacy point count 9 disagrees");
   // A VLR announced but no room for it before the points.
-  expect_input_error([&] { parse(patched<std::uint32_t>(g, 100, 1), "vlr.las"); }, "vlr.las", "byte 375",
+  expect_input_error([&] { parse_las(patched<std::uint32_t>(g, 100, 1), "vlr.las"); }, "vlr.las", "byte 375",
                      "VLR 0 header (54 bytes) overruns the point data offset");
   // An EVLR announced beyond the end.
   std::string e = patched<std::uint32_t>(g, 243, 1);
-  expect_input_error([&] { parse(patched<std::uint64_t>(e, 235, g.size() + 10), "evlr.las"); }, "evlr.las",
+  expect_input_error([&] { parse_las(patched<std::uint64_t>(e, 235, g.size() + 10), "evlr.las"); }, "evlr.las",
                      "byte 235", "start of the first EVLR");
 }
 
@@ -453,20 +444,20 @@ TEST(LasErrors, VlrLengthOverrunsThePoints) {
   std::stringstream ss;
   write_las(ss, random_points(3, 1, true, false, false, false), o);
   // The WKT VLR's length field (at header + 20) claims more than there is before the points.
-  expect_input_error([&] { parse(patched<std::uint16_t>(ss.str(), 375 + 20, 5000), "vl.las"); }, "vl.las",
+  expect_input_error([&] { parse_las(patched<std::uint16_t>(ss.str(), 375 + 20, 5000), "vl.las"); }, "vl.las",
                      "byte 395", "overruns the point data offset");
 }
 
 TEST(LasErrors, NonFiniteScaleOffsetAndBounds) {
   const std::string g = good_file();
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
-  expect_input_error([&] { parse(patched(g, 139, 0.0), "s.las"); }, "s.las", "byte 139", "y scale factor");
-  expect_input_error([&] { parse(patched(g, 147, nan), "s.las"); }, "s.las", "byte 147", "z scale factor");
-  expect_input_error([&] { parse(patched(g, 131, 1e300), "s.las"); }, "s.las", "byte 131", "x scale factor");
-  expect_input_error([&] { parse(patched(g, 163, inf), "o.las"); }, "o.las", "byte 163", "y offset is not finite");
-  expect_input_error([&] { parse(patched(g, 179, nan), "b.las"); }, "b.las", "byte 179", "max x is not finite");
-  expect_input_error([&] { parse(patched(g, 219, -inf), "b.las"); }, "b.las", "byte 219", "min z is not finite");
-  expect_input_error([&] { parse(patched(g, 203, 1e9), "mm.las"); }, "mm.las", "byte 203", "min y");
+  expect_input_error([&] { parse_las(patched(g, 139, 0.0), "s.las"); }, "s.las", "byte 139", "y scale factor");
+  expect_input_error([&] { parse_las(patched(g, 147, nan), "s.las"); }, "s.las", "byte 147", "z scale factor");
+  expect_input_error([&] { parse_las(patched(g, 131, 1e300), "s.las"); }, "s.las", "byte 131", "x scale factor");
+  expect_input_error([&] { parse_las(patched(g, 163, inf), "o.las"); }, "o.las", "byte 163", "y offset is not finite");
+  expect_input_error([&] { parse_las(patched(g, 179, nan), "b.las"); }, "b.las", "byte 179", "max x is not finite");
+  expect_input_error([&] { parse_las(patched(g, 219, -inf), "b.las"); }, "b.las", "byte 219", "min z is not finite");
+  expect_input_error([&] { parse_las(patched(g, 203, 1e9), "mm.las"); }, "mm.las", "byte 203", "min y");
 }
 
 }  // namespace

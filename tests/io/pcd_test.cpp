@@ -1,6 +1,7 @@
 // PCD reader: the real VLP-16 scan of the shared data, the three DATA
 // encodings, LZF streams made by hand, time-unit handling, and one test per
 // class of bad input.
+#include "common/expect_input_error.h"
 #include "georeg/io/pcd.h"
 
 #include <gtest/gtest.h>
@@ -19,19 +20,9 @@ namespace {
 
 const std::string kVlp16 = std::string(GEOREG_SHARED_DATA_DIR) + "/lidar/vlp16_1673400472138016708.pcd";
 
-template <class F>
-void expect_input_error(F f, const std::string& source, const std::string& where, const std::string& what) {
-  try {
-    f();
-    FAIL() << "no InputError thrown (expected " << where << ": " << what << ")";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.source(), source) << e.what();
-    EXPECT_NE(e.where().find(where), std::string::npos) << e.what();
-    EXPECT_NE(e.message().find(what), std::string::npos) << e.what();
-  }
-}
+using georeg::testing::expect_input_error;
 
-PcdFile parse(const std::string& bytes, const std::string& name = "mem.pcd") {
+PcdFile parse_pcd(const std::string& bytes, const std::string& name = "mem.pcd") {
   std::istringstream in(bytes);
   return read_pcd(in, name);
 }
@@ -116,7 +107,7 @@ TEST(Pcd, RealScanThroughAsciiAndCompressedGivesTheSameTable) {
     if (e == PcdEncoding::kBinaryCompressed) {
       EXPECT_LT(bytes.size(), 474874u);  // LZF did compress
     }
-    const PcdFile r = parse(bytes, "re.pcd");
+    const PcdFile r = parse_pcd(bytes, "re.pcd");
     EXPECT_EQ(r.header.encoding, e);
     ASSERT_EQ(r.table.num_columns(), 10u);
     for (std::size_t k = 0; k < 10; ++k) {
@@ -147,7 +138,7 @@ class PcdEncodings : public ::testing::TestWithParam<PcdEncoding> {};
 
 TEST_P(PcdEncodings, EveryTypeRoundTripsExactly) {
   const PointTable t = every_type_table();
-  const PcdFile r = parse(to_pcd(t, GetParam()));
+  const PcdFile r = parse_pcd(to_pcd(t, GetParam()));
   ASSERT_EQ(r.table.num_columns(), t.num_columns());
   ASSERT_EQ(r.table.rows(), 3u);
   for (std::size_t k = 0; k < t.num_columns(); ++k) {
@@ -180,7 +171,7 @@ TEST(Pcd, HandWrittenAsciiWithCountPaddingAndComments) {
       "\n"
       "-1e2 2.25 3 1 0 0 0 0 4294967295\n"
       "4 5 6 0 1 0 0 0 2\n";
-  const PcdFile f = parse(text, "hand.pcd");
+  const PcdFile f = parse_pcd(text, "hand.pcd");
   EXPECT_EQ(f.header.width, 2u);
   EXPECT_EQ(f.header.height, 2u);
   EXPECT_EQ(f.header.viewpoint[2], 3.0);
@@ -276,46 +267,46 @@ TEST(Lzf, CompressorRoundTripsAndCompresses) {
 }
 
 // ---------------------------------------------------------------- bad input
-const std::string kHead = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\n"
+const std::string kPcdHead = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\n"
                           "POINTS 2\n";
 
 TEST(PcdErrors, HeaderProblemsNameTheLine) {
-  expect_input_error([] { parse("", "e.pcd"); }, "e.pcd", "line 1", "empty file");
-  expect_input_error([] { parse("VERSION 0.7\nFIELDZ x\n", "k.pcd"); }, "k.pcd", "line 2", "unknown header keyword");
-  expect_input_error([] { parse("VERSION 0.7\nFIELDS x y\nSIZE 4\nTYPE F F\nWIDTH 1\nDATA ascii\n", "s.pcd"); },
+  expect_input_error([] { parse_pcd("", "e.pcd"); }, "e.pcd", "line 1", "empty file");
+  expect_input_error([] { parse_pcd("VERSION 0.7\nFIELDZ x\n", "k.pcd"); }, "k.pcd", "line 2", "unknown header keyword");
+  expect_input_error([] { parse_pcd("VERSION 0.7\nFIELDS x y\nSIZE 4\nTYPE F F\nWIDTH 1\nDATA ascii\n", "s.pcd"); },
                      "s.pcd", "line 6", "SIZE has 1 entries, FIELDS 2");
-  expect_input_error([] { parse("FIELDS x\nSIZE 3\nTYPE F\nWIDTH 1\nDATA ascii\n0\n", "t.pcd"); }, "t.pcd", "line 5",
+  expect_input_error([] { parse_pcd("FIELDS x\nSIZE 3\nTYPE F\nWIDTH 1\nDATA ascii\n0\n", "t.pcd"); }, "t.pcd", "line 5",
                      "TYPE F with SIZE 3 is not supported");
-  expect_input_error([] { parse("FIELDS x\nSIZE 4\nTYPE Q\nWIDTH 1\nDATA ascii\n0\n", "t.pcd"); }, "t.pcd", "line 5",
+  expect_input_error([] { parse_pcd("FIELDS x\nSIZE 4\nTYPE Q\nWIDTH 1\nDATA ascii\n0\n", "t.pcd"); }, "t.pcd", "line 5",
                      "TYPE Q");
-  expect_input_error([] { parse("FIELDS x\nSIZE 4\nTYPE F\nCOUNT 0\nWIDTH 1\nDATA ascii\n0\n", "c.pcd"); }, "c.pcd",
+  expect_input_error([] { parse_pcd("FIELDS x\nSIZE 4\nTYPE F\nCOUNT 0\nWIDTH 1\nDATA ascii\n0\n", "c.pcd"); }, "c.pcd",
                      "line 6", "COUNT of field 'x'");
-  expect_input_error([] { parse("FIELDS x\nSIZE 4\nTYPE F\nWIDTH 2\nHEIGHT 2\nPOINTS 3\nDATA ascii\n", "p.pcd"); },
+  expect_input_error([] { parse_pcd("FIELDS x\nSIZE 4\nTYPE F\nWIDTH 2\nHEIGHT 2\nPOINTS 3\nDATA ascii\n", "p.pcd"); },
                      "p.pcd", "line 7", "POINTS 3 disagrees with WIDTH × HEIGHT");
-  expect_input_error([] { parse("FIELDS x\nSIZE 4\nTYPE F\nWIDTH 1\n", "d.pcd"); }, "d.pcd", "line 4",
+  expect_input_error([] { parse_pcd("FIELDS x\nSIZE 4\nTYPE F\nWIDTH 1\n", "d.pcd"); }, "d.pcd", "line 4",
                      "expected a 'DATA' line");
-  expect_input_error([] { parse("FIELDS x\nSIZE 4\nTYPE F\nWIDTH 1\nDATA zip\n", "d.pcd"); }, "d.pcd", "line 5",
+  expect_input_error([] { parse_pcd("FIELDS x\nSIZE 4\nTYPE F\nWIDTH 1\nDATA zip\n", "d.pcd"); }, "d.pcd", "line 5",
                      "unknown DATA 'zip'");
-  expect_input_error([] { parse("FIELDS x\nSIZE 4\nTYPE F\nWIDTH -1\nDATA ascii\n", "w.pcd"); }, "w.pcd", "line 4",
+  expect_input_error([] { parse_pcd("FIELDS x\nSIZE 4\nTYPE F\nWIDTH -1\nDATA ascii\n", "w.pcd"); }, "w.pcd", "line 4",
                      "WIDTH <non-negative integer>");
-  expect_input_error([] { parse("FIELDS x x\nSIZE 4 4\nTYPE F F\nWIDTH 0\nDATA binary\n", "dup.pcd"); }, "dup.pcd",
+  expect_input_error([] { parse_pcd("FIELDS x x\nSIZE 4 4\nTYPE F F\nWIDTH 0\nDATA binary\n", "dup.pcd"); }, "dup.pcd",
                      "field 'x'", "named twice");
-  expect_input_error([] { parse("FIELDS a b\nSIZE 4 4\nTYPE F F\nCOUNT 65536 1\nWIDTH 0\nDATA binary\n", "v.pcd"); },
+  expect_input_error([] { parse_pcd("FIELDS a b\nSIZE 4 4\nTYPE F F\nCOUNT 65536 1\nWIDTH 0\nDATA binary\n", "v.pcd"); },
                      "v.pcd", "line 6", "65537 values per point");
-  expect_input_error([] { parse(std::string(200000, 'A'), "bin.pcd"); }, "bin.pcd", "byte 0", "not a text header");
+  expect_input_error([] { parse_pcd(std::string(200000, 'A'), "bin.pcd"); }, "bin.pcd", "byte 0", "not a text header");
 }
 
 TEST(PcdErrors, BinarySizeDisagreesWithHeader) {
-  const std::string h = kHead + "DATA binary\n";
+  const std::string h = kPcdHead + "DATA binary\n";
   const std::string at = "byte " + std::to_string(h.size());
-  expect_input_error([&] { parse(h + std::string(12, '\0'), "tr.pcd"); }, "tr.pcd", at,
+  expect_input_error([&] { parse_pcd(h + std::string(12, '\0'), "tr.pcd"); }, "tr.pcd", at,
                      "2 points need 24 bytes of binary data, only 12 are left");
-  expect_input_error([&] { parse(h + std::string(30, '\0'), "lg.pcd"); }, "lg.pcd",
+  expect_input_error([&] { parse_pcd(h + std::string(30, '\0'), "lg.pcd"); }, "lg.pcd",
                      "byte " + std::to_string(h.size() + 24), "6 bytes after the last point");
   std::string huge = h;
   huge.replace(huge.find("WIDTH 2"), 7, "WIDTH 4611686018427387904");
   huge.replace(huge.find("POINTS 2"), 8, "POINTS 4611686018427387904");
-  expect_input_error([&] { parse(huge + std::string(24, '\0'), "of.pcd"); }, "of.pcd", "byte", "overflows");
+  expect_input_error([&] { parse_pcd(huge + std::string(24, '\0'), "of.pcd"); }, "of.pcd", "byte", "overflows");
 }
 
 TEST(PcdErrors, CompressedSizesAndCorruptLzf) {
@@ -323,23 +314,23 @@ TEST(PcdErrors, CompressedSizesAndCorruptLzf) {
   t.add(Column("x", std::vector<float>(100, 1.f)));
   const std::string good = to_pcd(t, PcdEncoding::kBinaryCompressed);
   const std::size_t body = good.find("binary_compressed\n") + 18;
-  ASSERT_NO_THROW(parse(good));
+  ASSERT_NO_THROW(parse_pcd(good));
   auto patch_u32 = [&](std::size_t at, std::uint32_t v) {
     std::string s = good;
     std::memcpy(s.data() + at, &v, 4);
     return s;
   };
-  expect_input_error([&] { parse(patch_u32(body + 4, 404), "u.pcd"); }, "u.pcd", "byte " + std::to_string(body + 4),
+  expect_input_error([&] { parse_pcd(patch_u32(body + 4, 404), "u.pcd"); }, "u.pcd", "byte " + std::to_string(body + 4),
                      "uncompressed size 404 disagrees");
-  expect_input_error([&] { parse(patch_u32(body, 1u << 30), "c.pcd"); }, "c.pcd", "byte " + std::to_string(body),
+  expect_input_error([&] { parse_pcd(patch_u32(body, 1u << 30), "c.pcd"); }, "c.pcd", "byte " + std::to_string(body),
                      "exceeds the");
-  expect_input_error([&] { parse(good.substr(0, good.size() - 1), "cut.pcd"); }, "cut.pcd", "byte", "exceeds the");
-  expect_input_error([&] { parse(good + "x", "tail.pcd"); }, "tail.pcd", "byte", "1 bytes after the compressed data");
+  expect_input_error([&] { parse_pcd(good.substr(0, good.size() - 1), "cut.pcd"); }, "cut.pcd", "byte", "exceeds the");
+  expect_input_error([&] { parse_pcd(good + "x", "tail.pcd"); }, "tail.pcd", "byte", "1 bytes after the compressed data");
   // A back reference to before the start, right at the first LZF byte.
   std::string bad = good;
   bad[body + 8] = static_cast<char>(0x3F);
   bad[body + 9] = static_cast<char>(0xFF);
-  expect_input_error([&] { parse(bad, "lzf.pcd"); }, "lzf.pcd", "byte " + std::to_string(body + 8), "corrupt LZF");
+  expect_input_error([&] { parse_pcd(bad, "lzf.pcd"); }, "lzf.pcd", "byte " + std::to_string(body + 8), "corrupt LZF");
   // A bomb: 8 compressed bytes cannot expand to 400 MB.
   PointTable big;
   big.add(Column("x", std::vector<float>(1, 0.f)));
@@ -349,21 +340,21 @@ TEST(PcdErrors, CompressedSizesAndCorruptLzf) {
   const std::size_t b2 = bomb.find("binary_compressed\n") + 18;
   const std::uint32_t usize = 400000000;
   std::memcpy(bomb.data() + b2 + 4, &usize, 4);
-  expect_input_error([&] { parse(bomb, "bomb.pcd"); }, "bomb.pcd", "byte", "impossible");
+  expect_input_error([&] { parse_pcd(bomb, "bomb.pcd"); }, "bomb.pcd", "byte", "impossible");
 }
 
 TEST(PcdErrors, AsciiRowsNameTheLine) {
-  const std::string h = kHead + "DATA ascii\n";  // data starts on line 10
-  expect_input_error([&] { parse(h + "1 2 3\n4 5\n", "a.pcd"); }, "a.pcd", "line 11", "point 1 has 2 values, expected 3");
-  expect_input_error([&] { parse(h + "1 2 3\n4 5 x\n", "a.pcd"); }, "a.pcd", "line 11", "'x' is not a valid F4");
+  const std::string h = kPcdHead + "DATA ascii\n";  // data starts on line 10
+  expect_input_error([&] { parse_pcd(h + "1 2 3\n4 5\n", "a.pcd"); }, "a.pcd", "line 11", "point 1 has 2 values, expected 3");
+  expect_input_error([&] { parse_pcd(h + "1 2 3\n4 5 x\n", "a.pcd"); }, "a.pcd", "line 11", "'x' is not a valid F4");
   // Too few bytes for 2 points at all: caught before parsing, at the first data byte.
-  expect_input_error([&] { parse(h + "1 2 3\n", "a.pcd"); }, "a.pcd", "byte " + std::to_string(h.size()),
+  expect_input_error([&] { parse_pcd(h + "1 2 3\n", "a.pcd"); }, "a.pcd", "byte " + std::to_string(h.size()),
                      "file truncated or POINTS wrong");
-  expect_input_error([&] { parse(h + "1 2 3\n\n\n\n\n\n", "a.pcd"); }, "a.pcd", "line 16", "after 1 of 2 points");
-  expect_input_error([&] { parse(h + "1 2 3\n4 5 6\n7 8 9\n", "a.pcd"); }, "a.pcd", "line 12", "POINTS is too small");
+  expect_input_error([&] { parse_pcd(h + "1 2 3\n\n\n\n\n\n", "a.pcd"); }, "a.pcd", "line 16", "after 1 of 2 points");
+  expect_input_error([&] { parse_pcd(h + "1 2 3\n4 5 6\n7 8 9\n", "a.pcd"); }, "a.pcd", "line 12", "POINTS is too small");
   const std::string u = "FIELDS l\nSIZE 1\nTYPE U\nWIDTH 1\nDATA ascii\n";
-  expect_input_error([&] { parse(u + "256\n", "u.pcd"); }, "u.pcd", "line 6", "'256' is not a valid U1");
-  expect_input_error([&] { parse(u + "-1\n", "u.pcd"); }, "u.pcd", "line 6", "not a valid U1");
+  expect_input_error([&] { parse_pcd(u + "256\n", "u.pcd"); }, "u.pcd", "line 6", "'256' is not a valid U1");
+  expect_input_error([&] { parse_pcd(u + "-1\n", "u.pcd"); }, "u.pcd", "line 6", "not a valid U1");
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // PLY reader/writer: round trips through every format, hand-made files that
 // do not come from our writer (endianness, list skipping), and one test per
 // class of bad input.
+#include "common/expect_input_error.h"
 #include "georeg/io/ply.h"
 
 #include <gtest/gtest.h>
@@ -33,21 +34,9 @@ sensors::PointCloud random_cloud(std::size_t n, unsigned seed, bool all_fields =
   return c;
 }
 
-/// Runs f, expects an InputError whose source is `source`, whose location
-/// contains `where` and whose message contains `what`.
-template <class F>
-void expect_input_error(F f, const std::string& source, const std::string& where, const std::string& what) {
-  try {
-    f();
-    FAIL() << "no InputError thrown (expected " << where << ": " << what << ")";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.source(), source) << e.what();
-    EXPECT_NE(e.where().find(where), std::string::npos) << e.what();
-    EXPECT_NE(e.message().find(what), std::string::npos) << e.what();
-  }
-}
+using georeg::testing::expect_input_error;
 
-PlyFile parse(const std::string& bytes, const std::string& name = "mem.ply", const PlyReadOptions& o = {}) {
+PlyFile parse_ply(const std::string& bytes, const std::string& name = "mem.ply", const PlyReadOptions& o = {}) {
   std::istringstream in(bytes);
   return read_ply(in, name, o);
 }
@@ -151,7 +140,7 @@ TEST_P(PlyFormats, EveryScalarTypeAndListsRoundTripExactly) {
   const PlyFile f = every_type_file(GetParam());
   std::stringstream ss;
   write_ply(ss, f);
-  const PlyFile r = parse(ss.str());
+  const PlyFile r = parse_ply(ss.str());
   EXPECT_EQ(r.format, GetParam());
   EXPECT_EQ(r.comments, f.comments);
   EXPECT_EQ(r.obj_info, f.obj_info);
@@ -181,7 +170,7 @@ TEST_P(PlyFormats, SkippedElementsWithListsDoNotShiftLaterElements) {
   write_ply(ss, f);
   PlyReadOptions o;
   o.elements = {"vertex"};
-  const PlyFile r = parse(ss.str(), "m.ply", o);
+  const PlyFile r = parse_ply(ss.str(), "m.ply", o);
   ASSERT_EQ(r.elements.size(), 1u);
   EXPECT_EQ(r.elements[0].name, "vertex");
   EXPECT_EQ(r.elements[0].scalars.at("d").get(0), 356123.4567891234);
@@ -200,7 +189,7 @@ TEST(Ply, HandWrittenAsciiCubeWithFaces) {
       "element face 6\r\nproperty list uchar int vertex_index\r\nend_header\r\n"
       "0 0 0\r\n0 0 1\r\n0 1 1\r\n0 1 0\r\n1 0 0\r\n1 0 1\r\n1   1 1\r\n1 1 0\r\n"
       "4 0 1 2 3\r\n4 7 6 5 4\r\n4 0 4 5 1\r\n4 1 5 6 2\r\n4 2 6 7 3\r\n4 3 7 4 0\r\n";
-  const PlyFile f = parse(text);
+  const PlyFile f = parse_ply(text);
   ASSERT_EQ(f.elements.size(), 2u);
   EXPECT_EQ(f.comments, std::vector<std::string>{"made by Greg Turk"});
   const auto& v = f.elements[0];
@@ -222,7 +211,7 @@ TEST(Ply, HandMadeBigEndianBytes) {
                                 0x40, 0x09, 0x21, 0xFB, 0x54, 0x44, 0x2D, 0x18,   // pi
                                 0x01, 0x02};                                      // 258
   s.append(reinterpret_cast<const char*>(body), sizeof(body));
-  const PlyFile f = parse(s);
+  const PlyFile f = parse_ply(s);
   const auto& t = f.elements[0].scalars;
   EXPECT_EQ(t.at("x").get(0), 1.5);
   EXPECT_EQ(t.at("y").get(0), -2.5);
@@ -306,7 +295,7 @@ TEST(Ply, ElementsWithoutPropertiesCarryNoData) {
   const std::string s = "ply\nformat binary_little_endian 1.0\nelement nothing 1000000000000\nelement vertex 1\n"
                         "property float x\nproperty float y\nproperty float z\nend_header\n" +
                         std::string("\0\0\x80\x3f\0\0\0\x40\0\0\x40\x40", 12);
-  const PlyFile f = parse(s);
+  const PlyFile f = parse_ply(s);
   ASSERT_EQ(f.elements.size(), 2u);
   EXPECT_EQ(f.elements[0].count, 1000000000000u);
   EXPECT_EQ(f.elements[1].scalars.at("z").get(0), 3.0);
@@ -315,7 +304,7 @@ TEST(Ply, ElementsWithoutPropertiesCarryNoData) {
     g.format = fmt;
     std::stringstream ss;
     write_ply(ss, g);  // must not loop over 10^12 empty rows
-    EXPECT_EQ(parse(ss.str()).elements[1].scalars.at("y").get(0), 2.0);
+    EXPECT_EQ(parse_ply(ss.str()).elements[1].scalars.at("y").get(0), 2.0);
   }
 }
 
@@ -351,52 +340,52 @@ TEST(Column, ConversionsRoundAndClamp) {
 }
 
 // ---------------------------------------------------------------- bad input
-const std::string kHead = "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\n"
+const std::string kPlyHead = "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\n"
                           "property float y\nproperty float z\nend_header\n";
 
 TEST(PlyErrors, BadMagic) {
-  expect_input_error([] { parse("PLY\nformat ascii 1.0\nend_header\n", "a.ply"); }, "a.ply", "line 1", "'ply'");
-  expect_input_error([] { parse("", "e.ply"); }, "e.ply", "line 1", "'ply'");
+  expect_input_error([] { parse_ply("PLY\nformat ascii 1.0\nend_header\n", "a.ply"); }, "a.ply", "line 1", "'ply'");
+  expect_input_error([] { parse_ply("", "e.ply"); }, "e.ply", "line 1", "'ply'");
   // Binary garbage without a line break is not mistaken for a header.
-  expect_input_error([] { parse(std::string(100000, '\x01'), "g.ply"); }, "g.ply", "byte 0", "not a text header");
+  expect_input_error([] { parse_ply(std::string(100000, '\x01'), "g.ply"); }, "g.ply", "byte 0", "not a text header");
 }
 
 TEST(PlyErrors, HeaderLines) {
-  expect_input_error([] { parse("ply\nformat binary_middle_endian 1.0\nend_header\n", "f.ply"); }, "f.ply",
+  expect_input_error([] { parse_ply("ply\nformat binary_middle_endian 1.0\nend_header\n", "f.ply"); }, "f.ply",
                      "line 2", "unknown format");
-  expect_input_error([] { parse("ply\nformat ascii 2.0\nend_header\n", "f.ply"); }, "f.ply", "line 2", "version");
+  expect_input_error([] { parse_ply("ply\nformat ascii 2.0\nend_header\n", "f.ply"); }, "f.ply", "line 2", "version");
   expect_input_error(
-      [] { parse("ply\nformat ascii 1.0\nelement vertex 1\nproperty float32x x\nend_header\n", "t.ply"); },
+      [] { parse_ply("ply\nformat ascii 1.0\nelement vertex 1\nproperty float32x x\nend_header\n", "t.ply"); },
       "t.ply", "line 4", "unknown property type 'float32x'");
-  expect_input_error([] { parse("ply\nformat ascii 1.0\nproperty float x\nend_header\n", "p.ply"); }, "p.ply",
+  expect_input_error([] { parse_ply("ply\nformat ascii 1.0\nproperty float x\nend_header\n", "p.ply"); }, "p.ply",
                      "line 3", "before any 'element'");
-  expect_input_error([] { parse("ply\nformat ascii 1.0\nelement vertex -3\nend_header\n", "c.ply"); }, "c.ply",
+  expect_input_error([] { parse_ply("ply\nformat ascii 1.0\nelement vertex -3\nend_header\n", "c.ply"); }, "c.ply",
                      "line 3", "not a non-negative integer");
-  expect_input_error([] { parse("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n", "h.ply"); }, "h.ply",
+  expect_input_error([] { parse_ply("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n", "h.ply"); }, "h.ply",
                      "line 5", "end_header");
   expect_input_error(
-      [] { parse("ply\nformat ascii 1.0\nelement v 1\nproperty list float int i\nend_header\n1 2\n", "l.ply"); },
+      [] { parse_ply("ply\nformat ascii 1.0\nelement v 1\nproperty list float int i\nend_header\n1 2\n", "l.ply"); },
       "l.ply", "line 4", "integer type");
   expect_input_error(
-      [] { parse("ply\nformat ascii 1.0\nelement v 1\nproperty float x\nproperty float x\nend_header\n", "d.ply"); },
+      [] { parse_ply("ply\nformat ascii 1.0\nelement v 1\nproperty float x\nproperty float x\nend_header\n", "d.ply"); },
       "d.ply", "line 5", "duplicate property");
-  expect_input_error([] { parse("ply\nelement v 0\nend_header\n", "n.ply"); }, "n.ply", "line 3", "no 'format'");
-  expect_input_error([] { parse("ply\nformat ascii 1.0\nfoo bar\nend_header\n", "k.ply"); }, "k.ply", "line 3",
+  expect_input_error([] { parse_ply("ply\nelement v 0\nend_header\n", "n.ply"); }, "n.ply", "line 3", "no 'format'");
+  expect_input_error([] { parse_ply("ply\nformat ascii 1.0\nfoo bar\nend_header\n", "k.ply"); }, "k.ply", "line 3",
                      "unknown header keyword 'foo'");
 }
 
 TEST(PlyErrors, BinaryCountsDisagreeWithFileSize) {
   std::string one_point(12, '\0');
   // Declares 2 points (24 bytes), has 12: rejected before reading, naming the body start.
-  const std::string body_at = "byte " + std::to_string(kHead.size());
-  expect_input_error([&] { parse(kHead + one_point, "trunc.ply"); }, "trunc.ply", body_at, "only 12 bytes are left");
+  const std::string body_at = "byte " + std::to_string(kPlyHead.size());
+  expect_input_error([&] { parse_ply(kPlyHead + one_point, "trunc.ply"); }, "trunc.ply", body_at, "only 12 bytes are left");
   // Declares 2, has 3.
-  expect_input_error([&] { parse(kHead + one_point + one_point + one_point, "long.ply"); }, "long.ply",
-                     "byte " + std::to_string(kHead.size() + 24), "12 bytes after the last element");
+  expect_input_error([&] { parse_ply(kPlyHead + one_point + one_point + one_point, "long.ply"); }, "long.ply",
+                     "byte " + std::to_string(kPlyHead.size() + 24), "12 bytes after the last element");
   // A huge count is rejected without allocating it.
-  std::string huge = kHead;
+  std::string huge = kPlyHead;
   huge.replace(huge.find("vertex 2"), 8, "vertex 999999999999");
-  expect_input_error([&] { parse(huge + one_point, "huge.ply"); }, "huge.ply", "byte", "truncated or count wrong");
+  expect_input_error([&] { parse_ply(huge + one_point, "huge.ply"); }, "huge.ply", "byte", "truncated or count wrong");
 }
 
 TEST(PlyErrors, BinaryListCountBeyondFile) {
@@ -404,17 +393,17 @@ TEST(PlyErrors, BinaryListCountBeyondFile) {
   const std::uint32_t n = 1000000;
   s.append(reinterpret_cast<const char*>(&n), 4);
   s.append(8, '\0');
-  expect_input_error([&] { parse(s, "list.ply"); }, "list.ply", "byte", "declares 1000000 items");
+  expect_input_error([&] { parse_ply(s, "list.ply"); }, "list.ply", "byte", "declares 1000000 items");
 }
 
 TEST(PlyErrors, AsciiBadValuesNameTheLine) {
   const std::string h = "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty uchar label\nend_header\n";
-  expect_input_error([&] { parse(h + "1.0 2\n2.0 abc\n", "v.ply"); }, "v.ply", "line 8", "'abc' is not a valid uchar");
-  expect_input_error([&] { parse(h + "1.0 2\n2.0 256\n", "v.ply"); }, "v.ply", "line 8", "'256' is not a valid uchar");
-  expect_input_error([&] { parse(h + "1.0 2\n2.0 1.5\n", "v.ply"); }, "v.ply", "line 8", "not a valid uchar");
-  expect_input_error([&] { parse(h + "1.0 2\n", "v.ply"); }, "v.ply", "line", "unexpected end of file");
-  expect_input_error([&] { parse(h + "1 2\n3 4\n5 6\n", "v.ply"); }, "v.ply", "line 9", "after the last element");
-  expect_input_error([&] { parse(h + "1e39 2\n3 4\n", "v.ply"); }, "v.ply", "line 7", "not a valid float");
+  expect_input_error([&] { parse_ply(h + "1.0 2\n2.0 abc\n", "v.ply"); }, "v.ply", "line 8", "'abc' is not a valid uchar");
+  expect_input_error([&] { parse_ply(h + "1.0 2\n2.0 256\n", "v.ply"); }, "v.ply", "line 8", "'256' is not a valid uchar");
+  expect_input_error([&] { parse_ply(h + "1.0 2\n2.0 1.5\n", "v.ply"); }, "v.ply", "line 8", "not a valid uchar");
+  expect_input_error([&] { parse_ply(h + "1.0 2\n", "v.ply"); }, "v.ply", "line", "unexpected end of file");
+  expect_input_error([&] { parse_ply(h + "1 2\n3 4\n5 6\n", "v.ply"); }, "v.ply", "line 9", "after the last element");
+  expect_input_error([&] { parse_ply(h + "1e39 2\n3 4\n", "v.ply"); }, "v.ply", "line 7", "not a valid float");
 }
 
 TEST(PlyErrors, ScanContentChecks) {

@@ -36,14 +36,14 @@ std::vector<RefinedGnssRow> sample_rows() {
   return {a, b, c};
 }
 
-std::vector<RefinedGnssRow> parse(const std::string& text) {
+std::vector<RefinedGnssRow> parse_refined(const std::string& text) {
   std::istringstream in(text);
   return read_refined_gnss(in, "refined_gnss.csv");
 }
 
 std::string error_of(const std::string& text) {
   try {
-    parse(text);
+    parse_refined(text);
   } catch (const InputError& e) {
     EXPECT_EQ(e.source(), "refined_gnss.csv");
     return e.what();
@@ -58,7 +58,7 @@ TEST(RefinedGnss, RoundTripIsBitExact) {
   const auto rows = sample_rows();
   std::ostringstream out;
   write_refined_gnss(out, rows);
-  const auto back = parse(out.str());
+  const auto back = parse_refined(out.str());
   ASSERT_EQ(back.size(), rows.size());
   for (std::size_t i = 0; i < rows.size(); ++i) {
     SCOPED_TRACE(i);
@@ -95,7 +95,7 @@ TEST(RefinedGnss, WriterRefusesWhatTheReaderWouldRefuse) {
 }
 
 TEST(RefinedGnss, ColumnsMayComeInAnyOrder) {
-  const auto rows = parse(
+  const auto rows = parse_refined(
       "reason,accepted,t,x,y,z,qw,qx,qy,qz,score,kappa_model,kappa_local,n_hypotheses,search_ms\n"
       ",1,5.0,1,2,3,1,0,0,0,0.9,10,11,25,3.5\n");
   ASSERT_EQ(rows.size(), 1u);
@@ -123,7 +123,7 @@ TEST(RefinedGnss, BadInputNamesLineAndColumn) {
   e = error_of(kHeader + "1.0,1,2,3,0,0,0,1,1,0.9,10,11,2,abc,\n");
   EXPECT_NE(e.find("search_ms"), std::string::npos) << e;
   // a rejected row may have no pose
-  EXPECT_EQ(parse(kHeader + "1.0,nan,nan,nan,nan,nan,nan,nan,0,nan,nan,nan,0,0,no GNSS\n").size(), 1u);
+  EXPECT_EQ(parse_refined(kHeader + "1.0,nan,nan,nan,nan,nan,nan,nan,0,nan,nan,nan,0,0,no GNSS\n").size(), 1u);
 }
 
 }  // namespace

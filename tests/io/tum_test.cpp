@@ -10,14 +10,14 @@
 namespace georeg::io {
 namespace {
 
-sensors::Trajectory parse(const std::string& text, const TumReadOptions& o = {}) {
+sensors::Trajectory parse_tum(const std::string& text, const TumReadOptions& o = {}) {
   std::istringstream in(text);
   return read_tum(in, "traj.tum", o);
 }
 
 InputError tum_error(const std::string& text) {
   try {
-    parse(text);
+    parse_tum(text);
   } catch (const InputError& e) {
     return e;
   }
@@ -26,7 +26,7 @@ InputError tum_error(const std::string& text) {
 }
 
 TEST(Tum, ReadsPosesAndComments) {
-  const auto tr = parse(
+  const auto tr = parse_tum(
       "# t x y z qx qy qz qw\n"
       "\n"
       "1.0 477269.508 5551009.575 112.5 0 0 0 1\r\n"
@@ -37,7 +37,7 @@ TEST(Tum, ReadsPosesAndComments) {
   EXPECT_EQ(tr[0].q.w(), 1.0);
   EXPECT_NEAR(tr[1].q.norm(), 1.0, 1e-15);  // normalised
   EXPECT_NEAR(tr[1].q.z(), std::sqrt(0.5), 1e-12);
-  EXPECT_TRUE(parse("").empty());
+  EXPECT_TRUE(parse_tum("").empty());
 }
 
 TEST(Tum, RoundTripIsBitExact) {
@@ -106,10 +106,10 @@ TEST(Tum, BadInputNamesTheLine) {
 }
 
 TEST(Tum, QuaternionTolerance) {
-  EXPECT_NO_THROW(parse("1 0 0 0 0 0 0 1.0005\n"));
+  EXPECT_NO_THROW(parse_tum("1 0 0 0 0 0 0 1.0005\n"));
   TumReadOptions strict;
   strict.max_quaternion_norm_error = 1e-6;
-  EXPECT_THROW(parse("1 0 0 0 0 0 0 1.0005\n", strict), InputError);
+  EXPECT_THROW(parse_tum("1 0 0 0 0 0 0 1.0005\n", strict), InputError);
 }
 
 TEST(Tum, WriterRefusesWhatTheReaderWould) {

@@ -8,6 +8,7 @@
 #include <random>
 #include <vector>
 
+#include "model/test_files.h"
 #include "georeg/model/als_roofs.h"
 #include "georeg/model/citygml_reader.h"
 #include "georeg/model/dem.h"
@@ -16,7 +17,7 @@
 namespace georeg::model {
 namespace {
 
-const std::string kFzk = std::string(GEOREG_SHARED_DATA_DIR) + "/citygml/FZK-Haus-LoD2-KIT-IAI-KHH-B36-V1.gml";
+using test::kFzk;
 
 /// Distance from p to a planar polygon (exterior ring only) in 3D.
 double distance_to_polygon(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& ring) {

@@ -89,7 +89,7 @@ std::string synthetic_building() {
   return s;
 }
 
-const Polygon* find(const CityModel& m, const std::string& id) {
+const Polygon* find_gml_polygon(const CityModel& m, const std::string& id) {
   for (const auto& p : m.polygons)
     if (p.id == id) return &p;
   return nullptr;
@@ -107,10 +107,10 @@ TEST(CityGmlReader, SyntheticBuildingKeepsSemanticsAndCountsEachPolygonOnce) {
   EXPECT_EQ(m.stats.degenerate_skipped, 1u);
   EXPECT_EQ(m.stats.polygons_read, 5u);
 
-  const Polygon* wall = find(m, "P_wall");
-  const Polygon* roof = find(m, "P_roof");
-  const Polygon* ground = find(m, "P_ground");
-  const Polygon* untyped = find(m, "P_untyped");
+  const Polygon* wall = find_gml_polygon(m, "P_wall");
+  const Polygon* roof = find_gml_polygon(m, "P_roof");
+  const Polygon* ground = find_gml_polygon(m, "P_ground");
+  const Polygon* untyped = find_gml_polygon(m, "P_untyped");
   ASSERT_TRUE(wall && roof && ground && untyped);
   EXPECT_EQ(wall->type, SurfaceType::kWall);
   EXPECT_EQ(roof->type, SurfaceType::kRoof);
@@ -142,9 +142,9 @@ TEST(CityGmlReader, OptionsKeepClosureDropUntypedOverrideCrs) {
   o.keep_untyped = false;
   o.crs_override = "EPSG:25833";
   const CityModel m = read_citygml_string(synthetic_building(), "synthetic.gml", o);
-  ASSERT_NE(find(m, "P_closure"), nullptr);
-  EXPECT_EQ(find(m, "P_closure")->type, SurfaceType::kClosure);
-  EXPECT_EQ(find(m, "P_untyped"), nullptr);
+  ASSERT_NE(find_gml_polygon(m, "P_closure"), nullptr);
+  EXPECT_EQ(find_gml_polygon(m, "P_closure")->type, SurfaceType::kClosure);
+  EXPECT_EQ(find_gml_polygon(m, "P_untyped"), nullptr);
   EXPECT_EQ(m.stats.notes.at("untyped_skipped"), 1u);
   EXPECT_EQ(m.stats.closure_skipped, 0u);
   EXPECT_EQ(m.crs, "EPSG:25833");

@@ -19,7 +19,7 @@ namespace {
 using test::kData;
 using json = nlohmann::json;
 
-const Polygon* find(const CityModel& m, const std::string& id) {
+const Polygon* find_json_polygon(const CityModel& m, const std::string& id) {
   for (const auto& p : m.polygons)
     if (p.id == id) return &p;
   return nullptr;
@@ -69,11 +69,11 @@ TEST(CityJsonReader, Version10SolidSemanticsPartsTemplatesAndUrnCrs) {
   EXPECT_EQ(m.stats.notes.at("objects_skipped_SolitaryVegetationObject"), 1u);
   EXPECT_EQ(m.stats.notes.at("geometries_of_other_lod_skipped"), 1u);  // the LoD1 solid
   ASSERT_EQ(m.polygons.size(), 5u);
-  const Polygon* ground = find(m, "b1/1/0");
-  const Polygon* roof = find(m, "b1/1/1");
-  const Polygon* wall = find(m, "b1/1/2");
-  const Polygon* none = find(m, "b1/1/3");
-  const Polygon* part = find(m, "b1p/0/0");
+  const Polygon* ground = find_json_polygon(m, "b1/1/0");
+  const Polygon* roof = find_json_polygon(m, "b1/1/1");
+  const Polygon* wall = find_json_polygon(m, "b1/1/2");
+  const Polygon* none = find_json_polygon(m, "b1/1/3");
+  const Polygon* part = find_json_polygon(m, "b1p/0/0");
   ASSERT_TRUE(ground && roof && wall && none && part);
   EXPECT_EQ(ground->type, SurfaceType::kGround);
   EXPECT_EQ(roof->type, SurfaceType::kRoof);
@@ -116,31 +116,31 @@ TEST(CityJsonReader, Version11TransformLodSelectionMultiSolidAndUrlCrs) {
   const CityModel m = read_cityjson_string(v11_document().dump(), "v11.json");
   EXPECT_EQ(m.crs, "EPSG:2056");
   EXPECT_EQ(m.crs_source, "https://www.opengis.net/def/crs/EPSG/0/2056");
-  const Polygon* roof = find(m, "x/1/0");
+  const Polygon* roof = find_json_polygon(m, "x/1/0");
   ASSERT_NE(roof, nullptr);  // LoD 2.2 chosen over 1.2 and 3.0
   EXPECT_EQ(roof->type, SurfaceType::kRoof);
-  EXPECT_EQ(find(m, "x/1/1")->type, SurfaceType::kRoof);  // OuterCeilingSurface -> roof
-  EXPECT_EQ(find(m, "x/0/0"), nullptr);
-  EXPECT_EQ(find(m, "x/2/0"), nullptr);
+  EXPECT_EQ(find_json_polygon(m, "x/1/1")->type, SurfaceType::kRoof);  // OuterCeilingSurface -> roof
+  EXPECT_EQ(find_json_polygon(m, "x/0/0"), nullptr);
+  EXPECT_EQ(find_json_polygon(m, "x/2/0"), nullptr);
   EXPECT_EQ(roof->rings[0][1], Eigen::Vector3d(2680010.0, 1250000.0, 403.0));  // scale * v + translate
   // MultiSolid: surfaces numbered over both solids; the closure surface skipped.
-  EXPECT_EQ(find(m, "ms/0/0")->type, SurfaceType::kGround);
-  EXPECT_EQ(find(m, "ms/0/1")->type, SurfaceType::kOther);
-  EXPECT_EQ(find(m, "ms/0/2"), nullptr);
+  EXPECT_EQ(find_json_polygon(m, "ms/0/0")->type, SurfaceType::kGround);
+  EXPECT_EQ(find_json_polygon(m, "ms/0/1")->type, SurfaceType::kOther);
+  EXPECT_EQ(find_json_polygon(m, "ms/0/2"), nullptr);
   EXPECT_EQ(m.stats.closure_skipped, 1u);
 
   ReaderOptions lod1;
   lod1.max_lod = 1.5;
   const CityModel m1 = read_cityjson_string(v11_document().dump(), "v11.json", lod1);
-  EXPECT_NE(find(m1, "x/0/0"), nullptr);
-  EXPECT_EQ(find(m1, "x/1/0"), nullptr);
+  EXPECT_NE(find_json_polygon(m1, "x/0/0"), nullptr);
+  EXPECT_EQ(find_json_polygon(m1, "x/1/0"), nullptr);
   ReaderOptions lod3;
   lod3.max_lod = 3.0;
   lod3.keep_closure = true;
   const CityModel m3 = read_cityjson_string(v11_document().dump(), "v11.json", lod3);
-  EXPECT_NE(find(m3, "x/2/0"), nullptr);
-  EXPECT_EQ(find(m3, "ms/0/2")->type, SurfaceType::kClosure);
-  EXPECT_EQ(find(m3, "ms/0/2")->rings.size(), 2u);
+  EXPECT_NE(find_json_polygon(m3, "x/2/0"), nullptr);
+  EXPECT_EQ(find_json_polygon(m3, "ms/0/2")->type, SurfaceType::kClosure);
+  EXPECT_EQ(find_json_polygon(m3, "ms/0/2")->rings.size(), 2u);
 }
 
 TEST(CityJsonReader, CityJsonSeqFeaturesWithTheirOwnVertices) {
@@ -156,8 +156,8 @@ TEST(CityJsonReader, CityJsonSeqFeaturesWithTheirOwnVertices) {
   EXPECT_EQ(m.stats.notes.at("cityjsonseq_features"), 2u);
   EXPECT_EQ(m.stats.buildings, 2u);
   ASSERT_EQ(m.polygons.size(), 2u);
-  EXPECT_EQ(find(m, "a/0/0")->rings[0][2], Eigen::Vector3d(101.0, 200.0, 1.0));
-  EXPECT_NEAR(test::newell_area(*find(m, "b-1/0/0")), 4.0, 1e-12);
+  EXPECT_EQ(find_json_polygon(m, "a/0/0")->rings[0][2], Eigen::Vector3d(101.0, 200.0, 1.0));
+  EXPECT_NEAR(test::newell_area(*find_json_polygon(m, "b-1/0/0")), 4.0, 1e-12);
   // An error in a feature names its line.
   const std::string bad = std::string(f2).replace(f2.find("[0,1,2,3]"), 9, "[0,1,2,9]");
   try {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "model/test_files.h"
 #include "georeg/common/error.h"
 #include "georeg/io/las.h"
 #include "georeg/model/citygml_reader.h"
@@ -21,8 +22,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kData = GEOREG_SHARED_DATA_DIR;
-const std::string kFzk = kData + "/citygml/FZK-Haus-LoD2-KIT-IAI-KHH-B36-V1.gml";
+using test::kData;
+using test::kFzk;
 constexpr double kGround = 111.8;  // FZK-Haus ground height
 
 std::string temp_dir() {

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "model/test_files.h"
 #include "georeg/common/error.h"
 #include "georeg/model/dem.h"
 #include "georeg/model/model_cache.h"
@@ -21,7 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kData = GEOREG_SHARED_DATA_DIR;
+using test::kData;
 
 std::string temp_dir(const std::string& name) {
   const fs::path dir = fs::path(::testing::TempDir()) / "georeg_model_cache_test" / name;

@@ -11,12 +11,11 @@
 #include <set>
 #include <string>
 
+#include "model/test_files.h"
 #include "georeg/model/city_model.h"
 #include "georeg/model/triangulate.h"
 
 namespace georeg::model::test {
-
-inline const std::string kData = GEOREG_SHARED_DATA_DIR;
 
 // Newell's formula about the first vertex; holes subtracted by their
 // projection onto the exterior's unit normal.

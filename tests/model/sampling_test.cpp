@@ -11,6 +11,7 @@
 #include <tuple>
 #include <vector>
 
+#include "model/test_files.h"
 #include "georeg/common/error.h"
 #include "georeg/model/citygml_reader.h"
 #include "georeg/model/dem.h"
@@ -24,7 +25,7 @@ double area(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vec
   return 0.5 * (b - a).cross(c - a).norm();
 }
 
-const std::string kFzk = std::string(GEOREG_SHARED_DATA_DIR) + "/citygml/FZK-Haus-LoD2-KIT-IAI-KHH-B36-V1.gml";
+using test::kFzk;
 
 TEST(Sampling, EverySubTriangleIsAtMostTheMaximumAreaAndTheyTileTheTriangle) {
   std::mt19937 rng(1);

@@ -25,20 +25,14 @@ namespace {
 
 using detail::ByteReader;
 
-constexpr std::size_t kMaxToken = 512;
-constexpr std::size_t kBlockBytes = std::size_t{1} << 20;
+using detail::kBlockBytes;
+using detail::kMaxToken;
+using detail::parse_ascii_scalar;
+using detail::split_ws;
 /// Longest COUNT accepted for one field, and most values per point in all
 /// (PCL's largest descriptors have a few hundred; each value is a column).
 constexpr std::size_t kMaxFieldCount = 1 << 16;
 constexpr std::size_t kMaxValuesPerPoint = 1 << 16;
-
-std::vector<std::string> split_ws(const std::string& s) {
-  std::vector<std::string> out;
-  std::istringstream is(s);
-  std::string w;
-  while (is >> w) out.push_back(w);
-  return out;
-}
 
 std::string upper(std::string s) {
   for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
@@ -72,7 +66,7 @@ struct ParsedHeader {
   std::size_t lines = 0;  // header lines including DATA
 };
 
-ParsedHeader parse_header(ByteReader& r) {
+ParsedHeader parse_pcd_header(ByteReader& r) {
   const std::string& src = r.source();
   ParsedHeader out;
   PcdHeader& h = out.h;
@@ -335,31 +329,6 @@ void read_compressed(ByteReader& r, const PcdHeader& h, PointTable& t) {
   }
 }
 
-bool parse_value(const std::string& tok, ScalarType t, double& v) {
-  const char* b = tok.data();
-  const char* e = b + tok.size();
-  if (is_float(t)) {
-    const auto [p, ec] = std::from_chars(b, e, v);
-    if (ec != std::errc() || p != e) return false;
-    return !(t == ScalarType::kFloat32 && std::isfinite(v) && std::abs(v) > std::numeric_limits<float>::max());
-  }
-  if (is_signed(t)) {
-    std::int64_t x;
-    const auto [p, ec] = std::from_chars(b, e, x);
-    if (ec != std::errc() || p != e) return false;
-    const std::size_t bits = 8 * scalar_size(t);
-    if (bits < 64 && (x < -(std::int64_t{1} << (bits - 1)) || x > (std::int64_t{1} << (bits - 1)) - 1)) return false;
-    v = static_cast<double>(x);
-    return true;
-  }
-  std::uint64_t x;
-  const auto [p, ec] = std::from_chars(b, e, x);
-  if (ec != std::errc() || p != e) return false;
-  if (scalar_size(t) < 8 && x >> (8 * scalar_size(t))) return false;
-  v = static_cast<double>(x);
-  return true;
-}
-
 void read_ascii(ByteReader& r, const PcdHeader& h, std::size_t first_line, PointTable& t) {
   std::size_t values = 0;
   for (const auto& f : h.fields) values += f.count;
@@ -392,7 +361,7 @@ void read_ascii(ByteReader& r, const PcdHeader& h, std::size_t first_line, Point
     }
     for (std::size_t j = 0; j < values; ++j) {
       double v = 0;
-      if (tok[j].size() > kMaxToken || !parse_value(tok[j], types[j], v)) {
+      if (tok[j].size() > kMaxToken || !parse_ascii_scalar(tok[j], types[j], v)) {
         throw InputError(r.source(), InputError::line(n),
                          "field '" + names[j] + "': '" + tok[j].substr(0, 40) + "' is not a valid " +
                              pcd_type_char(types[j]) + std::to_string(scalar_size(types[j])));
@@ -414,7 +383,7 @@ void read_ascii(ByteReader& r, const PcdHeader& h, std::size_t first_line, Point
 
 PcdFile read_pcd(std::istream& in, const std::string& name) {
   ByteReader r(in, name);
-  const ParsedHeader ph = parse_header(r);
+  const ParsedHeader ph = parse_pcd_header(r);
   PcdFile f;
   f.header = ph.h;
   switch (ph.h.encoding) {

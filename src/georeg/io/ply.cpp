@@ -33,10 +33,10 @@ namespace {
 
 using detail::ByteReader;
 
-/// Longest ASCII number token accepted.
-constexpr std::size_t kMaxToken = 512;
-/// Rows decoded per block of a fixed-size binary element.
-constexpr std::size_t kBlockBytes = std::size_t{1} << 20;
+using detail::kBlockBytes;
+using detail::kMaxToken;
+using detail::parse_ascii_scalar;
+using detail::split_ws;
 
 // ---------------------------------------------------------------- header
 struct PropertyDecl {
@@ -53,20 +53,12 @@ struct ElementDecl {
   std::size_t header_line = 0;
 };
 
-struct Header {
+struct PlyHeader {
   PlyFormat format = PlyFormat::kAscii;
   std::vector<std::string> comments, obj_info;
   std::vector<ElementDecl> elements;
   std::size_t lines = 0;  // header lines, including end_header
 };
-
-std::vector<std::string> split_ws(const std::string& s) {
-  std::vector<std::string> out;
-  std::istringstream is(s);
-  std::string w;
-  while (is >> w) out.push_back(w);
-  return out;
-}
 
 /// Text after the first word (comments keep their inner spacing).
 std::string rest_after_keyword(const std::string& line) {
@@ -78,9 +70,9 @@ std::string rest_after_keyword(const std::string& line) {
 
 constexpr const char* kTypeList = "char, uchar, short, ushort, int, uint, float, double (or int8 … float64)";
 
-Header parse_header(ByteReader& r) {
+PlyHeader parse_ply_header(ByteReader& r) {
   const std::string& src = r.source();
-  Header h;
+  PlyHeader h;
   std::string line;
   std::size_t n = 0;
   auto err = [&](const std::string& msg) -> InputError { return InputError(src, InputError::line(n), msg); };
@@ -314,40 +306,6 @@ void read_binary_element(ByteReader& r, const ElementDecl& d, bool keep, bool li
   }
 }
 
-template <class T>
-bool parse_int_token(const std::string& tok, T& out) {
-  const auto [p, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), out);
-  return ec == std::errc() && p == tok.data() + tok.size();
-}
-
-/// Parses one ASCII value of type t; returns false when it is not a valid t.
-bool parse_value(const std::string& tok, ScalarType t, double& v) {
-  if (is_float(t)) {
-    const char* b = tok.data();
-    if (!tok.empty() && tok[0] == '+') ++b;  // from_chars rejects a leading '+'
-    const auto [p, ec] = std::from_chars(b, tok.data() + tok.size(), v);
-    if (ec != std::errc() || p != tok.data() + tok.size()) return false;
-    if (t == ScalarType::kFloat32 && std::isfinite(v) && std::abs(v) > std::numeric_limits<float>::max()) return false;
-    return true;
-  }
-  std::string s = tok;
-  if (!s.empty() && s[0] == '+') s.erase(0, 1);
-  if (is_signed(t)) {
-    std::int64_t x;
-    if (!parse_int_token(s, x)) return false;
-    const std::size_t bits = 8 * scalar_size(t);
-    const std::int64_t lo = -(std::int64_t{1} << (bits - 1)), hi = (std::int64_t{1} << (bits - 1)) - 1;
-    if (x < lo || x > hi) return false;
-    v = static_cast<double>(x);
-  } else {
-    std::uint64_t x;
-    if (!parse_int_token(s, x)) return false;
-    if (scalar_size(t) < 8 && x >> (8 * scalar_size(t))) return false;
-    v = static_cast<double>(x);
-  }
-  return true;
-}
-
 void read_ascii_element(ByteReader& r, const ElementDecl& d, bool keep, std::size_t& line, PlyElement& out) {
   if (d.properties.empty()) {  // rows without properties carry no text
     std::vector<Target> none;
@@ -368,7 +326,7 @@ void read_ascii_element(ByteReader& r, const ElementDecl& d, bool keep, std::siz
                            "), expected a value for '" + p.name + "'");
     }
     double v = 0;
-    if (!parse_value(tok, t, v)) {
+    if (!parse_ascii_scalar(tok, t, v)) {
       throw InputError(r.source(), InputError::line(line),
                        "element '" + d.name + "' property '" + p.name + "': '" + tok + "' is not a valid " +
                            scalar_ply_name(t));
@@ -416,7 +374,7 @@ bool wanted(const PlyReadOptions& o, const std::string& element) {
 
 PlyFile read_ply(std::istream& in, const std::string& name, const PlyReadOptions& options) {
   ByteReader r(in, name);
-  const Header h = parse_header(r);
+  const PlyHeader h = parse_ply_header(r);
   PlyFile f;
   f.format = h.format;
   f.comments = h.comments;
@@ -734,7 +692,7 @@ sensors::PointCloud read_map_ply(const std::string& path, const Eigen::Vector3d&
       if (w.size() == 4 && w[0] == "origin") {
         for (int k = 0; k < 3; ++k) {
           double d = 0;
-          if (!parse_value(w[k + 1], ScalarType::kFloat64, d)) {
+          if (!parse_ascii_scalar(w[k + 1], ScalarType::kFloat64, d)) {
             throw InputError(path, "comment 'origin'", "'" + w[k + 1] + "' is not a number");
           }
           info_out->origin[k] = d;

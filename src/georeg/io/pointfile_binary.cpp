@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <istream>
+#include <limits>
+#include <sstream>
 
 #include "georeg/common/error.h"
 
@@ -212,6 +215,53 @@ std::string format_float(float v) {
   char buf[64];
   const auto r = std::to_chars(buf, buf + sizeof(buf), v);
   return std::string(buf, r.ptr);
+}
+
+std::vector<std::string> split_ws(const std::string& s) {
+  std::vector<std::string> out;
+  std::istringstream is(s);
+  std::string w;
+  while (is >> w) out.push_back(w);
+  return out;
+}
+
+namespace {
+
+template <class T>
+bool parse_int_token(const std::string& tok, T& out) {
+  const auto [p, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), out);
+  return ec == std::errc() && p == tok.data() + tok.size();
+}
+
+}  // namespace
+
+bool parse_ascii_scalar(const std::string& tok, ScalarType t, double& v) {
+  if (is_float(t)) {
+    const char* b = tok.data();
+    if (!tok.empty() && tok[0] == '+') ++b;  // from_chars rejects a leading '+'
+    const auto [p, ec] = std::from_chars(b, tok.data() + tok.size(), v);
+    if (ec != std::errc() || p != tok.data() + tok.size()) return false;
+    if (t == ScalarType::kFloat32 && std::isfinite(v) && std::abs(v) > std::numeric_limits<float>::max()) return false;
+    return true;
+  }
+  std::string s = tok;
+  if (!s.empty() && s[0] == '+') s.erase(0, 1);
+  if (is_signed(t)) {
+    std::int64_t x;
+    if (!parse_int_token(s, x)) return false;
+    const std::size_t bits = 8 * scalar_size(t);
+    if (bits < 64) {  // every int64 fits (and 1 << 63 would overflow)
+      const std::int64_t lo = -(std::int64_t{1} << (bits - 1)), hi = (std::int64_t{1} << (bits - 1)) - 1;
+      if (x < lo || x > hi) return false;
+    }
+    v = static_cast<double>(x);
+  } else {
+    std::uint64_t x;
+    if (!parse_int_token(s, x)) return false;
+    if (scalar_size(t) < 8 && x >> (8 * scalar_size(t))) return false;
+    v = static_cast<double>(x);
+  }
+  return true;
 }
 
 }  // namespace georeg::io::detail

@@ -16,6 +16,17 @@ namespace georeg::io::detail {
 /// Longest header line accepted by the text headers of PLY and PCD; a longer
 /// one means the file is not a header at all (binary garbage without '\n').
 inline constexpr std::size_t kMaxHeaderLine = 1 << 16;
+/// Longest ASCII number token accepted by the PLY and PCD readers.
+inline constexpr std::size_t kMaxToken = 512;
+/// Bytes decoded or encoded per block of fixed-size binary records.
+inline constexpr std::size_t kBlockBytes = std::size_t{1} << 20;
+
+/// Whitespace-separated words of a header or data line.
+std::vector<std::string> split_ws(const std::string& s);
+/// Parses one ASCII value of type t (an optional leading '+' is accepted, as
+/// strtod and PCL do); false when tok is not a valid t: bad syntax, trailing
+/// characters, or outside the type's range (a finite float32 beyond FLT_MAX).
+bool parse_ascii_scalar(const std::string& tok, ScalarType t, double& v);
 
 class ByteReader {
  public:

@@ -18,7 +18,8 @@
 namespace georeg::model {
 namespace {
 
-using json = nlohmann::ordered_json;
+/// Key order kept as written, so model.json reads like the stats it holds.
+using cache_json = nlohmann::ordered_json;
 namespace fs = std::filesystem;
 
 constexpr char kMagic[8] = {'G', 'E', 'O', 'R', 'E', 'G', 'M', 'C'};
@@ -27,15 +28,15 @@ constexpr std::uint32_t kByteOrder = 0x01020304u;
 
 // ---- stats <-> JSON --------------------------------------------------------------
 
-json vec3(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+cache_json vec3(const Eigen::Vector3d& v) { return cache_json::array({v.x(), v.y(), v.z()}); }
 
-json to_json(const ModelStats& s) {
-  json j;
-  json inputs = json::array();
+cache_json to_json(const ModelStats& s) {
+  cache_json j;
+  cache_json inputs = cache_json::array();
   for (const auto& f : s.files)
     inputs.push_back({{"path", f.path}, {"kind", f.kind}, {"crs", f.crs}, {"items", f.items}, {"seconds", f.seconds}});
   j["inputs"] = inputs;
-  json polys;
+  cache_json polys;
   for (int t = 0; t < kNumSurfaceTypes; ++t)
     polys[surface_type_name(static_cast<SurfaceType>(t))] = {{"count", s.polygons_per_type[t]},
                                                              {"area_m2", s.area_per_type_m2[t]}};
@@ -54,7 +55,7 @@ json to_json(const ModelStats& s) {
                         {"rejected", s.triangulation.rejected},
                         {"non_planar", s.triangulation.non_planar},
                         {"zero_area_triangles_dropped", s.triangulation.zero_area_triangles_dropped}};
-  json per_source;
+  cache_json per_source;
   for (int k = 0; k < kNumSampleSources; ++k)
     per_source[sample_source_name(static_cast<SampleSource>(k))] = s.sampling.samples_per_source[k];
   j["sampling"] = {{"triangles", s.sampling.triangles},
@@ -83,7 +84,7 @@ json to_json(const ModelStats& s) {
               {"low_walls", s.als.low_walls},           {"wall_samples", s.als.wall_samples},
               {"roof_samples", s.als.roof_samples}};
   j["samples"] = s.samples;
-  json levels = json::array();
+  cache_json levels = cache_json::array();
   for (std::size_t l = 0; l < s.surfel_cells.size(); ++l)
     levels.push_back({{"cell_m", s.surfel_cell_sizes[l]}, {"cells", s.surfel_cells[l]}, {"surfels", s.surfels[l]}});
   j["surfel_levels"] = levels;
@@ -95,21 +96,21 @@ json to_json(const ModelStats& s) {
 }
 
 template <class T>
-void get(const json& j, const char* key, T& out) {
+void get(const cache_json& j, const char* key, T& out) {
   if (j.contains(key)) out = j.at(key).get<T>();
 }
 
-ModelStats stats_from_json(const json& j) {
+ModelStats stats_from_json(const cache_json& j) {
   ModelStats s;
   for (const auto& f : j.at("inputs"))
     s.files.push_back({f.at("path").get<std::string>(), f.at("kind").get<std::string>(), f.at("crs").get<std::string>(),
                        f.at("items").get<std::size_t>(), f.at("seconds").get<double>()});
   for (int t = 0; t < kNumSurfaceTypes; ++t) {
-    const json& p = j.at("polygons").at(surface_type_name(static_cast<SurfaceType>(t)));
+    const cache_json& p = j.at("polygons").at(surface_type_name(static_cast<SurfaceType>(t)));
     s.polygons_per_type[t] = p.at("count").get<std::size_t>();
     s.area_per_type_m2[t] = p.at("area_m2").get<double>();
   }
-  const json& r = j.at("read");
+  const cache_json& r = j.at("read");
   get(r, "buildings", s.read.buildings);
   get(r, "polygons_read", s.read.polygons_read);
   get(r, "duplicates_skipped", s.read.duplicates_skipped);
@@ -118,14 +119,14 @@ ModelStats stats_from_json(const json& j) {
   get(r, "closure_skipped", s.read.closure_skipped);
   get(r, "log_messages_suppressed", s.read.log_messages_suppressed);
   get(r, "notes", s.read.notes);
-  const json& t = j.at("triangulation");
+  const cache_json& t = j.at("triangulation");
   get(t, "polygons", s.triangulation.polygons);
   get(t, "triangles", s.triangulation.triangles);
   get(t, "degenerate", s.triangulation.degenerate);
   get(t, "rejected", s.triangulation.rejected);
   get(t, "non_planar", s.triangulation.non_planar);
   get(t, "zero_area_triangles_dropped", s.triangulation.zero_area_triangles_dropped);
-  const json& sa = j.at("sampling");
+  const cache_json& sa = j.at("sampling");
   get(sa, "triangles", s.sampling.triangles);
   get(sa, "subtriangles", s.sampling.subtriangles);
   get(sa, "triangle_samples", s.sampling.triangle_samples);
@@ -136,18 +137,18 @@ ModelStats stats_from_json(const json& j) {
   get(sa, "dem_under_footprint", s.sampling.dem_under_footprint);
   for (int k = 0; k < kNumSampleSources; ++k)
     get(sa.at("per_source"), sample_source_name(static_cast<SampleSource>(k)), s.sampling.samples_per_source[k]);
-  const json& d = j.at("dem");
+  const cache_json& d = j.at("dem");
   get(d, "cols", s.dem_cols);
   get(d, "rows", s.dem_rows);
   get(d, "cell_m", s.dem_cell_m);
   get(d, "valid_cells", s.dem_valid_cells);
-  const json& h = d.at("holes");
+  const cache_json& h = d.at("holes");
   get(h, "filled_holes", s.dem_holes.filled_holes);
   get(h, "filled_cells", s.dem_holes.filled_cells);
   get(h, "open_holes", s.dem_holes.open_holes);
   get(h, "open_cells", s.dem_holes.open_cells);
   get(h, "open_area_m2", s.dem_holes.open_area_m2);
-  const json& a = j.at("als");
+  const cache_json& a = j.at("als");
   get(a, "points_read", s.als.points_read);
   get(a, "roof_points", s.als.roof_points);
   get(a, "non_finite", s.als.non_finite);
@@ -172,8 +173,8 @@ ModelStats stats_from_json(const json& j) {
   return s;
 }
 
-json summary(const BuiltModel& m) {
-  json j;
+cache_json summary(const BuiltModel& m) {
+  cache_json j;
   j["format"] = "georeg model";
   j["format_version"] = kModelCacheVersion;
   j["crs"] = m.crs;
@@ -199,9 +200,9 @@ void put(std::ostream& o, const T& v) {
   o.write(reinterpret_cast<const char*>(&v), sizeof(T));
 }
 
-class Reader {
+class CacheReader {
  public:
-  Reader(std::istream& in, const std::string& path) : in_(in), path_(path) {}
+  CacheReader(std::istream& in, const std::string& path) : in_(in), path_(path) {}
   template <class T>
   T get(const char* what) {
     T v;
@@ -271,7 +272,7 @@ BuiltModel load_model_cache(const std::string& path) {
   if (!in) throw InputError(path, "", "cannot open the model cache; build it with `georeg model build --out DIR`");
   std::vector<char> buffer(std::size_t{1} << 20);
   in.rdbuf()->pubsetbuf(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-  Reader r(in, path);
+  CacheReader r(in, path);
   char magic[8];
   r.bytes(magic, sizeof magic, "the magic 'GEOREGMC'");
   if (std::memcmp(magic, kMagic, sizeof magic) != 0) r.fail(0, "not a georeg model cache (magic 'GEOREGMC' expected)");
@@ -289,11 +290,11 @@ BuiltModel load_model_cache(const std::string& path) {
   r.bytes(js.data(), js.size(), "the JSON summary");
   BuiltModel m;
   try {
-    const json j = json::parse(js);
+    const cache_json j = cache_json::parse(js);
     m.crs = j.at("crs").get<std::string>();
     m.crs_wkt = j.at("crs_wkt").get<std::string>();
     m.stats = stats_from_json(j.at("stats"));
-  } catch (const json::exception& e) {
+  } catch (const cache_json::exception& e) {
     r.fail(json_at + 8, std::string("bad JSON summary: ") + e.what());
   }
   for (int i = 0; i < 3; ++i) m.origin[i] = r.get<double>("the origin");

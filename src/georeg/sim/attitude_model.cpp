@@ -4,13 +4,13 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "georeg/common/units.h"
 #include "georeg/sim/gauss_markov.h"
 #include "georeg/sim/trajectory_generator.h"
 
 namespace georeg::sim {
 
 namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
 Eigen::Quaterniond rz(double a) { return Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ())); }
 }  // namespace
 
@@ -30,11 +30,11 @@ AttitudeSimulation simulate_attitude(const TrueTrajectory& truth, double t_begin
   const double dt = 1.0 / c.rate_hz;
   const auto n = static_cast<std::size_t>(std::floor((t_end - t_begin) * c.rate_hz + 1e-9)) + 1;
   Rng rng(stream_seed(seed, "attitude"));
-  GaussMarkov roll(c.roll_pitch_sigma_deg * kDeg, c.roll_pitch_tau_s, rng);
-  GaussMarkov pitch(c.roll_pitch_sigma_deg * kDeg, c.roll_pitch_tau_s, rng);
-  GaussMarkov yaw(c.yaw_sigma_deg * kDeg, c.yaw_tau_s, rng);
+  GaussMarkov roll(c.roll_pitch_sigma_deg * kRadPerDeg, c.roll_pitch_tau_s, rng);
+  GaussMarkov pitch(c.roll_pitch_sigma_deg * kRadPerDeg, c.roll_pitch_tau_s, rng);
+  GaussMarkov yaw(c.yaw_sigma_deg * kRadPerDeg, c.yaw_tau_s, rng);
   const Eigen::Quaterniond q_enu_map = rz(-meridian_convergence_rad);  // R_enu_grid
-  const double white = c.white_noise_deg * kDeg;
+  const double white = c.white_noise_deg * kRadPerDeg;
 
   AttitudeSimulation out;
   out.samples.reserve(n);
@@ -47,7 +47,7 @@ AttitudeSimulation simulate_attitude(const TrueTrajectory& truth, double t_begin
       yaw.step(dt, rng);
     }
     const Eigen::Vector3d e(roll.value() + rng.normal(white), pitch.value() + rng.normal(white),
-                            c.yaw_offset_deg * kDeg + yaw.value() + rng.normal(white));
+                            c.yaw_offset_deg * kRadPerDeg + yaw.value() + rng.normal(white));
     const Eigen::Quaterniond q_true = q_enu_map * truth.state(std::min(t, truth.t_end())).q_map_body;
     Eigen::Quaterniond q = rz(e.z()) * Eigen::AngleAxisd(e.y(), Eigen::Vector3d::UnitY()) *
                            Eigen::AngleAxisd(e.x(), Eigen::Vector3d::UnitX()) * q_true;

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "georeg/common/units.h"
 #include "georeg/sim/sim_random.h"
 
 namespace georeg::sim {
@@ -14,7 +15,6 @@ namespace {
 
 using Vec2 = Eigen::Vector2d;
 using Ring2 = std::vector<Vec2>;
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // Independent random streams per purpose, so that e.g. changing the roof
 // weights does not move the streets.
@@ -165,7 +165,7 @@ struct Generator {
       const bool mono = roof == RoofShape::kMonoPitch;
       const double pitch =
           mono ? rng.uniform(cfg.mono_pitch_min_deg, cfg.mono_pitch_max_deg) : rng.uniform(cfg.roof_pitch_min_deg, cfg.roof_pitch_max_deg);
-      const double rise = (mono ? span : 0.5 * span) * std::tan(pitch * kDeg);
+      const double rise = (mono ? span : 0.5 * span) * std::tan(pitch * kRadPerDeg);
       double eave = std::max(h - rise, cfg.storey_height_m);
       eave = cfg.storey_height_m * std::max(1.0, std::round(eave / cfg.storey_height_m));
       double top = eave + rise;
@@ -212,7 +212,7 @@ struct Generator {
         if (w < 6.0 || h < 6.0) continue;
         const double shape = rng.uniform();
         const Vec2 c(0.5 * (x0 + x1), 0.5 * (y0 + y1));
-        const double rot = rng.uniform(-cfg.rotation_max_deg, cfg.rotation_max_deg) * kDeg;
+        const double rot = rng.uniform(-cfg.rotation_max_deg, cfg.rotation_max_deg) * kRadPerDeg;
         const double grow = std::abs(std::cos(rot)) + std::abs(std::sin(rot));  // a rotated square's bbox growth
         if (shape < cfg.p_l_shape && w >= 14.0 && h >= 14.0) {
           const double fw = rng.uniform(0.4, 0.6), fh = rng.uniform(0.4, 0.6);

@@ -10,13 +10,13 @@
 
 #include "georeg/common/error.h"
 #include "georeg/common/log.h"
+#include "georeg/common/units.h"
 #include "georeg/sim/gauss_markov.h"
 
 namespace georeg::sim {
 
 namespace {
 constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
 constexpr double kStep = 0.01;       // internal sampling of the time law [s]
 constexpr double kPathDs = 0.05;     // dense path spacing [m]
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -612,7 +612,7 @@ std::vector<PathSample> dense_path(const Route& r, const FlightConfig& c) {
       if (phi[i + 1] >= 1e-3 || r.hover_s[i + 1] > 0.0) {
         out.back().stop = true;
         // Turn on the spot: at least the time the yaw needs at its rate limit.
-        const double turn = phi[i + 1] / (c.limits.max_yaw_rate_dps * kDeg) * 1.5;
+        const double turn = phi[i + 1] / (c.limits.max_yaw_rate_dps * kRadPerDeg) * 1.5;
         out.back().hold_s = std::max(r.hover_s[i + 1], turn);
       }
     }
@@ -744,7 +744,7 @@ TrajectoryCheck check_trajectory(const TrueTrajectory& truth, const FlightConfig
     const double yaw = std::atan2(R(1, 0), R(0, 0));
     if (!first) {
       k.max_jerk_mps3 = std::max(k.max_jerk_mps3, (s.a_map - prev_a).norm() / dt);
-      k.max_yaw_rate_dps = std::max(k.max_yaw_rate_dps, std::abs(wrap_pi(yaw - prev_yaw)) / dt / kDeg);
+      k.max_yaw_rate_dps = std::max(k.max_yaw_rate_dps, std::abs(wrap_pi(yaw - prev_yaw)) / dt / kRadPerDeg);
       k.path_length_m += (s.p_map - prev_p).norm();
     }
     prev_a = s.a_map;
@@ -884,9 +884,9 @@ GeneratedTrajectory generate_once(const FlightConfig& c, const FlightEnvironment
   }
 
   std::vector<double> px(nsamp), py(nsamp), pz(nsamp), yaw(nsamp);
-  const double max_rate = L.max_yaw_rate_dps * kDeg;
-  const double sweep = c.hover_yaw_sweep_deg * kDeg;
-  const double pan = c.yaw_pan_deg * kDeg;
+  const double max_rate = L.max_yaw_rate_dps * kRadPerDeg;
+  const double sweep = c.hover_yaw_sweep_deg * kRadPerDeg;
+  const double pan = c.yaw_pan_deg * kRadPerDeg;
   for (std::size_t k = 0; k < nsamp; ++k) {
     const double tau_flight = std::max(0.0, static_cast<double>(k) * kStep - pre);
     const PathPoint q = locate(path, law, tau_flight);
