@@ -1,18 +1,6 @@
 # The georeg CLI: thin; one cmd_<name>.cpp per subcommand.
 file(GLOB GEOREG_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-# `simulate` needs the simulator's world side (ray caster, city generator);
-# until those sources are in the tree the command is left out of the build.
-set(GEOREG_HAVE_SIMULATE OFF)
-if(EXISTS ${PROJECT_SOURCE_DIR}/src/georeg/sim/raycaster.cpp)
-  set(GEOREG_HAVE_SIMULATE ON)
-else()
-  list(REMOVE_ITEM GEOREG_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cmd_simulate.cpp)
-  message(STATUS "georeg: sim world sources missing; 'georeg simulate' not built")
-endif()
 add_executable(georeg ${GEOREG_CLI_SOURCES})
-if(GEOREG_HAVE_SIMULATE)
-  target_compile_definitions(georeg PRIVATE GEOREG_HAVE_SIMULATE)
-endif()
 target_compile_options(georeg PRIVATE ${GEOREG_WARNINGS})
 target_include_directories(georeg PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # Modules the CLI calls; each module folder adds itself to GEOREG_CLI_MODULES.

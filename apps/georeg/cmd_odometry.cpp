@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "commands.h"
+#include "stage_config.h"
 #include "georeg/common/error.h"
-#include "georeg/io/config.h"
 #include "georeg/io/dataset.h"
 #include "georeg/odometry/drift.h"
 #include "georeg/odometry/output.h"
@@ -20,10 +20,10 @@ namespace georeg::cli {
 
 void add_odometry_command(CLI::App& app) {
   struct Args {
-    std::string data, out, tum, config_file;
-    std::vector<std::string> overrides;
+    std::string data, out, tum;
+    ConfigArgs config;
     std::size_t max_scans = 0;
-    bool print_config = false, no_local_maps = false;
+    bool no_local_maps = false;
   };
   auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand(
@@ -33,23 +33,15 @@ void add_odometry_command(CLI::App& app) {
   cmd->add_option("--odometry-tum", a->tum, "external odometry: TUM file of body poses in an odom frame (replaces "
                                             "the built-in odometry)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--config", a->config_file, "YAML file with odometry settings (see --print-config)")
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--set", a->overrides, "override a setting, e.g. --set odometry.keyframes.window=8");
-  cmd->add_flag("--print-config", a->print_config, "print the settings (commented YAML) and exit");
+  add_config_options(cmd, a->config, "odometry.keyframes.window=8");
   cmd->add_option("--max-scans", a->max_scans, "process only the first N scans (0 = all)");
   cmd->add_flag("--no-local-maps", a->no_local_maps, "do not build local maps");
   cmd->add_option("--out", a->out, "output folder");
   cmd->callback([a] {
     odometry::OdometryRunConfig cfg;
-    if (!a->config_file.empty()) io::load_config_file(a->config_file, cfg);
-    io::apply_config_overrides(cfg, a->overrides);
-    if (a->print_config) {
-      std::printf("%s", io::dump_config(cfg).c_str());
-      return;
-    }
-    if (a->data.empty()) throw CLI::RequiredError("--data");
-    if (a->out.empty()) throw CLI::RequiredError("--out");
+    if (!load_stage_config(a->config, cfg)) return;
+    require_option(a->data, "--data");
+    require_option(a->out, "--out");
     const io::Dataset ds = io::open_dataset(a->data);
     odometry::RunOptions opt;
     opt.external_tum = a->tum;

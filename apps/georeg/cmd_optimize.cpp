@@ -12,11 +12,11 @@
 #include <vector>
 
 #include "commands.h"
+#include "stage_config.h"
 #include "georeg/common/error.h"
 #include "georeg/common/log.h"
 #include "georeg/georef/refine_run.h"
 #include "georeg/graph/optimize.h"
-#include "georeg/io/config.h"
 #include "georeg/io/dataset.h"
 #include "georeg/model/model_cache.h"
 #include "georeg/odometry/output.h"
@@ -41,9 +41,9 @@ void describe(V& v, OptimizeCommandConfig& c) {
 
 void add_optimize_command(CLI::App& app) {
   struct Args {
-    std::string data, model, out, config_file;
-    std::vector<std::string> overrides;
-    bool print_config = false, no_raw = false;
+    std::string data, model, out;
+    ConfigArgs config;
+    bool no_raw = false;
   };
   auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand(
@@ -53,22 +53,14 @@ void add_optimize_command(CLI::App& app) {
   cmd->add_option("--model", a->model, "model folder of `georeg model build`: runs the refine stage when OUT has "
                                        "no refined_gnss.csv (reused when present)");
   cmd->add_option("--out", a->out, "output folder (odometry outputs are reused or written here)");
-  cmd->add_option("--config", a->config_file, "YAML file with settings (see --print-config)")
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--set", a->overrides, "override a setting, e.g. --set optimize.graph.knot_dt_s=0.2");
-  cmd->add_flag("--print-config", a->print_config, "print the settings (commented YAML) and exit");
+  add_config_options(cmd, a->config, "optimize.graph.knot_dt_s=0.2");
   cmd->add_flag("--no-raw", a->no_raw, "skip the raw-GNSS-only mode");
   cmd->callback([a] {
     OptimizeCommandConfig cfg;
-    if (!a->config_file.empty()) io::load_config_file(a->config_file, cfg);
-    io::apply_config_overrides(cfg, a->overrides);
+    if (!load_stage_config(a->config, cfg)) return;
     if (a->no_raw) cfg.optimize.raw_mode = false;
-    if (a->print_config) {
-      std::printf("%s", io::dump_config(cfg).c_str());
-      return;
-    }
-    if (a->data.empty()) throw CLI::RequiredError("--data");
-    if (a->out.empty()) throw CLI::RequiredError("--out");
+    require_option(a->data, "--data");
+    require_option(a->out, "--out");
     if (!a->model.empty() && !std::filesystem::is_directory(a->model))
       throw InputError(a->model, "", "expected the model folder of `georeg model build`");
     const io::Dataset ds = io::open_dataset(a->data);

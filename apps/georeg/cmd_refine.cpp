@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "commands.h"
+#include "stage_config.h"
 #include "georeg/georef/refine_run.h"
-#include "georeg/io/config.h"
 #include "georeg/io/dataset.h"
 #include "georeg/model/model_cache.h"
 
@@ -18,10 +18,9 @@ namespace georeg::cli {
 
 void add_refine_command(CLI::App& app) {
   struct Args {
-    std::string data, model, out, config_file;
-    std::vector<std::string> overrides;
+    std::string data, model, out;
+    ConfigArgs config;
     georef::RefineRunOptions options;
-    bool print_config = false;
   };
   auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand(
@@ -30,24 +29,17 @@ void add_refine_command(CLI::App& app) {
   cmd->add_option("--data", a->data, "dataset folder (dataset.yaml, scans/, gnss.csv, attitude.csv, ...)");
   cmd->add_option("--model", a->model, "model folder written by 'georeg model build' (or its model.georeg)");
   cmd->add_option("--out", a->out, "output folder (odometry files are written / reused here)");
-  cmd->add_option("--config", a->config_file, "YAML file with settings (see --print-config)")->check(CLI::ExistingFile);
-  cmd->add_option("--set", a->overrides, "override a setting, e.g. --set refine.grid.step_m=4");
-  cmd->add_flag("--print-config", a->print_config, "print the settings (commented YAML) and exit");
+  add_config_options(cmd, a->config, "refine.grid.step_m=4");
   cmd->add_flag("--debug-hypotheses", a->options.debug_hypotheses,
                 "also write OUT/refine_hypotheses.csv (every distinct hypothesis: offset, pose, s_W, kappa)");
   cmd->add_flag("--rerun-odometry", a->options.rerun_odometry, "run the odometry even when OUT/odometry.tum exists");
   cmd->add_option("--max-scans", a->options.max_scans, "process only the first N scans (0 = all)");
   cmd->callback([a] {
     georef::RefineRunConfig cfg;
-    if (!a->config_file.empty()) io::load_config_file(a->config_file, cfg);
-    io::apply_config_overrides(cfg, a->overrides);
-    if (a->print_config) {
-      std::printf("%s", io::dump_config(cfg).c_str());
-      return;
-    }
-    if (a->data.empty()) throw CLI::RequiredError("--data");
-    if (a->model.empty()) throw CLI::RequiredError("--model");
-    if (a->out.empty()) throw CLI::RequiredError("--out");
+    if (!load_stage_config(a->config, cfg)) return;
+    require_option(a->data, "--data");
+    require_option(a->model, "--model");
+    require_option(a->out, "--out");
     const io::Dataset ds = io::open_dataset(a->data);
     const model::BuiltModel model = model::load_model_cache(model::model_cache_path(a->model));
     a->options.quiet = global_options().quiet;

@@ -13,11 +13,14 @@ struct GlobalOptions {
 GlobalOptions& global_options();
 
 // Registration functions, one per cmd_<name>.cpp (keep alphabetical).
+void add_demo_command(CLI::App& app);
+void add_eval_command(CLI::App& app);
 void add_info_command(CLI::App& app);
 void add_model_command(CLI::App& app);
 void add_odometry_command(CLI::App& app);
 void add_optimize_command(CLI::App& app);
 void add_refine_command(CLI::App& app);
+void add_run_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 
 }  // namespace georeg::cli

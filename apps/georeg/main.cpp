@@ -27,14 +27,15 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.parse_complete_callback([&] { set_log_level(g.log_level); });
 
+  cli::add_demo_command(app);
+  cli::add_eval_command(app);
   cli::add_info_command(app);
   cli::add_model_command(app);
   cli::add_odometry_command(app);
   cli::add_optimize_command(app);
   cli::add_refine_command(app);
-#ifdef GEOREG_HAVE_SIMULATE
+  cli::add_run_command(app);
   cli::add_simulate_command(app);
-#endif
 
   try {
     app.parse(argc, argv);

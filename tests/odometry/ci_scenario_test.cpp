@@ -5,34 +5,17 @@
 // under ASan.
 #include <gtest/gtest.h>
 
-#include <filesystem>
-
+#include "common/ci_flight.h"
 #include "georeg/common/log.h"
 #include "georeg/io/dataset.h"
 #include "georeg/odometry/drift.h"
 #include "georeg/odometry/run_odometry.h"
-#include "georeg/sim/scenario.h"
-#include "georeg/sim/simulator.h"
-
-namespace fs = std::filesystem;
 
 namespace georeg::odometry {
 namespace {
 
-std::string ci_dataset() {
-  const fs::path dir = fs::path(GEOREG_BINARY_DIR) / "test_data" / "sim_ci";
-  if (!fs::exists(dir / "simulation_summary.json")) {
-    fs::remove_all(dir);
-    sim::SimulateOptions o;
-    o.out_dir = dir.string();
-    o.quiet = true;
-    sim::simulate(sim::scenario_preset("ci"), o);
-  }
-  return dir.string();
-}
-
 TEST(OdometryCiScenario, DriftBelowOnePercentWithMargin) {
-  const io::Dataset ds = io::open_dataset(ci_dataset());
+  const io::Dataset ds = io::open_dataset(testing::ci_flight());
   ASSERT_TRUE(ds.truth_scans.has_value());
   sensors::Trajectory est;
   RunOptions opt;

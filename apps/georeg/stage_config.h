@@ -1,0 +1,46 @@
+#pragma once
+// The options every stage command shares: --config FILE.yaml, --set key=value
+// overrides and --print-config, and the check of required options.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "georeg/io/config.h"
+
+namespace georeg::cli {
+
+struct ConfigArgs {
+  std::string file;
+  std::vector<std::string> overrides;
+  bool print = false;
+};
+
+/// Adds --config, --set (with an example key) and --print-config to cmd.
+inline void add_config_options(CLI::App* cmd, ConfigArgs& a, const std::string& set_example) {
+  cmd->add_option("--config", a.file, "YAML file with settings (see --print-config); an unknown key is an error")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--set", a.overrides, "override a setting, e.g. --set " + set_example);
+  cmd->add_flag("--print-config", a.print, "print the settings (commented YAML, paper defaults) and exit");
+}
+
+/// Loads the file and overrides into cfg. With --print-config prints the
+/// result and returns false (the command stops there).
+template <class Config>
+bool load_stage_config(const ConfigArgs& a, Config& cfg) {
+  if (!a.file.empty()) io::load_config_file(a.file, cfg);
+  io::apply_config_overrides(cfg, a.overrides);
+  if (a.print) {
+    std::printf("%s", io::dump_config(cfg).c_str());
+    return false;
+  }
+  return true;
+}
+
+/// CLI11's "option required" error for an empty value.
+inline void require_option(const std::string& value, const char* option) {
+  if (value.empty()) throw CLI::RequiredError(option);
+}
+
+}  // namespace georeg::cli
