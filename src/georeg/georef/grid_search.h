@@ -55,7 +55,9 @@ struct GridSearchConfig {
   /// level_merge_fraction × cell size (and coarse_merge_rotation_deg) are
   /// merged, so that the finer, more expensive levels run only on the distinct
   /// survivors (0 = no merging before the end: every hypothesis runs every level).
-  double level_merge_fraction = 0.1;
+  /// Campus flight: 0.1 (0.4 m at 4 m) lost the best basin in 3 of 28 local
+  /// maps; 0.02 gives the same poses and s_W as no merging (docs/georef_sensitivity.md).
+  double level_merge_fraction = 0.02;
   double coarse_merge_rotation_deg = 1.0;
   /// LM of the coarse levels: they only have to bring a hypothesis into the
   /// basin of the next finer level (the finest level uses registration.lm).
