@@ -2,14 +2,18 @@
 // maps, grid search + plausibility, refined GNSS, pose graph with raw and
 // with refined GNSS, georeferenced trajectory and map — into one folder.
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <memory>
 #include <string>
 
 #include "commands.h"
 #include "stage_config.h"
+#include "georeg/common/error.h"
 #include "georeg/io/dataset.h"
 #include "georeg/model/model_cache.h"
+#include "georeg/pipeline/online.h"
 #include "georeg/pipeline/run.h"
 
 namespace georeg::cli {
@@ -19,7 +23,8 @@ void add_run_command(CLI::App& app) {
     std::string data, model, out;
     ConfigArgs config;
     pipeline::RunOptions options;
-    bool no_map = false;
+    bool no_map = false, online = false;
+    std::string online_out;
   };
   auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand(
@@ -32,6 +37,10 @@ void add_run_command(CLI::App& app) {
   add_config_options(cmd, a->config, "refine.grid.step_m=4");
   cmd->add_option("--max-scans", a->options.max_scans, "process only the first N scans (0 = all)");
   cmd->add_flag("--no-map", a->no_map, "skip map.las / map.ply");
+  cmd->add_flag("--online", a->online,
+                "online mode: scans in time order, grid searches on worker threads, each scan's georeferenced "
+                "pose written at once (CSV) with its latency; no batch pose graph");
+  cmd->add_option("--online-out", a->online_out, "online poses CSV (default OUT/online_poses.csv; - = stdout)");
   cmd->callback([a] {
     pipeline::RunConfig cfg;
     if (!load_stage_config(a->config, cfg)) return;
@@ -43,6 +52,29 @@ void add_run_command(CLI::App& app) {
     const model::BuiltModel model = model::load_model_cache(model::model_cache_path(a->model));
     a->options.quiet = global_options().quiet;
     a->options.write_map = !a->no_map;
+    if (a->online) {
+      pipeline::check_inputs(ds, model, cfg, a->model);
+      std::filesystem::create_directories(a->out);
+      const std::string path = a->online_out.empty() ? a->out + "/online_poses.csv" : a->online_out;
+      std::ofstream file;
+      if (path != "-") {
+        file.open(path);
+        if (!file) throw InputError(path, "", "cannot write the online poses CSV");
+      }
+      pipeline::OnlineOptions oo;
+      oo.quiet = a->options.quiet || path == "-";
+      oo.max_scans = a->options.max_scans;
+      const pipeline::OnlineResult r =
+          pipeline::run_online(ds, model, cfg, path == "-" ? std::cout : static_cast<std::ostream&>(file), oo);
+      std::fprintf(stderr,
+                   "online: %zu poses (%zu from raw GNSS + attitude, %zu from refined local maps; %zu scans before "
+                   "any GNSS), latency median %.1f ms, 95th percentile %.1f ms; %zu of %zu local maps accepted, "
+                   "median %.0f ms from a local map's close to its refinement; %.1f s\n",
+                   r.poses, r.from_gnss, r.from_refined, r.without_anchor, r.median_latency_ms, r.p95_latency_ms,
+                   r.accepted, r.local_maps, r.median_search_delay_ms, r.seconds);
+      if (path != "-") std::fprintf(stderr, "wrote %s\n", path.c_str());
+      return;
+    }
     const pipeline::RunResult r = pipeline::run_pipeline(ds, model, a->model, cfg, a->out, a->options);
     std::ofstream(a->out + "/summary.json") << pipeline::run_summary_json(r, cfg, a->data, a->model);
     std::printf("%s", pipeline::run_summary_text(r).c_str());

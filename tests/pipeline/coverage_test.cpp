@@ -3,6 +3,7 @@
 
 #include "georeg/common/error.h"
 #include "georeg/pipeline/coverage.h"
+#include "georeg/pipeline/online.h"
 
 namespace georeg::pipeline {
 namespace {
@@ -39,6 +40,14 @@ TEST(Coverage, AModelOfAnotherPlaceIsAnErrorNamingTheModelAndAPartialOneAWarning
   EXPECT_NE(require_coverage(part, kModel, cfg, "m").find("only part"), std::string::npos);
   part.inside = 90;
   EXPECT_TRUE(require_coverage(part, kModel, cfg, "m").empty());
+}
+
+TEST(Online, QuantileIsTheNearestRank) {
+  EXPECT_EQ(quantile({}, 0.5), 0.0);
+  EXPECT_EQ(quantile({3.0, 1.0, 2.0}, 0.5), 2.0);
+  EXPECT_EQ(quantile({5.0, 1.0, 4.0, 2.0, 3.0, 6.0, 7.0, 8.0, 9.0, 10.0}, 0.95), 10.0);
+  EXPECT_EQ(quantile({5.0, 1.0, 4.0, 2.0, 3.0, 6.0, 7.0, 8.0, 9.0, 10.0}, 0.9), 9.0);
+  EXPECT_EQ(quantile({7.0}, 0.0), 7.0);
 }
 
 }  // namespace

@@ -4,7 +4,11 @@
 // before any long work: a model that does not cover the flight.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <sstream>
+#include <string>
 
 #include "common/ci_flight.h"
 #include "georeg/common/error.h"
@@ -12,6 +16,7 @@
 #include "georeg/io/dataset.h"
 #include "georeg/io/las.h"
 #include "georeg/model/model_builder.h"
+#include "georeg/pipeline/online.h"
 #include "georeg/pipeline/run.h"
 
 namespace georeg::pipeline {
@@ -57,6 +62,43 @@ TEST(PipelineCi, RunWritesEveryOutputAndRefinedBeatsRawGnss) {
   EXPECT_LT(t.refined.rmse_m, 0.5 * t.raw_gnss.rmse_m);
   EXPECT_LT(t.optimised_refined.rmse_m, 0.5 * t.optimised_raw.rmse_m);
   EXPECT_GT(r.stages.size(), 3u);
+}
+
+TEST(PipelineCi, OnlinePosesAreEmittedPerScanAndTheRefinedAnchorBeatsRawGnss) {
+  const io::Dataset ds = io::open_dataset(testing::ci_flight());
+  const model::BuiltModel model = ci_model(ds);
+  std::stringstream csv;
+  OnlineOptions opt;
+  opt.quiet = true;
+  opt.max_scans = 150;
+  const OnlineResult r = run_online(ds, model, RunConfig{}, csv, opt);
+  EXPECT_EQ(r.poses + r.without_anchor, opt.max_scans);
+  EXPECT_EQ(r.latency_ms.size(), r.poses);
+  EXPECT_GT(r.from_refined, 0u);
+  EXPECT_GT(r.p95_latency_ms, 0.0);
+  EXPECT_GE(r.p95_latency_ms, r.median_latency_ms);
+  // Errors of the emitted poses against truth/scans.tum, per anchor source.
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "scan,t,x,y,z,qx,qy,qz,qw,anchor,latency_ms");
+  double se_gnss = 0.0, se_ref = 0.0;
+  std::size_t n_gnss = 0, n_ref = 0;
+  while (std::getline(csv, line)) {
+    std::stringstream ss(line);
+    std::string f[11];
+    for (auto& x : f) std::getline(ss, x, ',');
+    const double t = std::stod(f[1]);
+    const Eigen::Vector3d p(std::stod(f[2]), std::stod(f[3]), std::stod(f[4]));
+    const auto it = std::find_if(ds.truth_scans->begin(), ds.truth_scans->end(),
+                                 [&](const sensors::StampedPose& s) { return std::abs(s.t - t) < 1e-5; });
+    ASSERT_NE(it, ds.truth_scans->end()) << t;
+    const double e2 = (p - it->p).squaredNorm();
+    (f[9] == "refined" ? se_ref : se_gnss) += e2;
+    ++(f[9] == "refined" ? n_ref : n_gnss);
+  }
+  ASSERT_GT(n_gnss, 0u);
+  ASSERT_GT(n_ref, 0u);
+  EXPECT_LT(std::sqrt(se_ref / double(n_ref)), 0.5 * std::sqrt(se_gnss / double(n_gnss)));
 }
 
 TEST(PipelineCi, AModelThatDoesNotCoverTheFlightFailsBeforeAnyLongWork) {

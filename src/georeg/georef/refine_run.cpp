@@ -14,6 +14,33 @@
 
 namespace georeg::georef {
 
+RefineSetup make_refine_setup(const io::Dataset& ds, const model::BuiltModel& model, const RefineConfig& cfg) {
+  // GNSS goes into the model's CRS; a model CRS given only as WKT (e.g. from
+  // ALS files) that the converter cannot name falls back to the dataset's.
+  const geo::GeoConverter conv = [&] {
+    try {
+      return geo::GeoConverter(model.crs, cfg.geo);
+    } catch (const InputError& e) {
+      spdlog::warn("model CRS not usable for GNSS ({}); using the dataset's {}", e.message(), ds.info.crs);
+      return geo::GeoConverter(ds.info.crs, cfg.geo);
+    }
+  }();
+  RefineSetup setup;
+  setup.height_blocks = std::make_unique<HeightMapBlocks>(height_map_blocks(model.height_map));
+  RefineInputs& in = setup.inputs;
+  in.model_surfels = &model.surfels;
+  in.height_map = &model.height_map;
+  in.height_blocks = setup.height_blocks.get();
+  in.origin = model.origin;
+  in.attitude = ds.attitude;
+  in.has_magnetometer = ds.info.attitude.has_magnetometer;
+  in.fixes = gnss_to_map_fixes(ds.gnss, conv, model.origin, ds.info.gnss.lever_arm_m, ds.attitude,
+                               cfg.max_attitude_gap_s);
+  const geo::Geodetic c = conv.to_geodetic(model.origin + model.bounds_map.center());
+  in.meridian_convergence_rad = conv.meridian_convergence(c.lat_deg, c.lon_deg);
+  return setup;
+}
+
 RefineRunSummary run_refine(const io::Dataset& ds, const model::BuiltModel& model, RefineRunConfig cfg,
                             const std::string& out_dir, const RefineRunOptions& options) {
   RefineRunSummary sum;
@@ -23,28 +50,8 @@ RefineRunSummary run_refine(const io::Dataset& ds, const model::BuiltModel& mode
   // Local maps must share the model's surfel levels to be registered against it.
   cfg.odometry.local_maps.surfels.cell_sizes_m = model.surfels.config().cell_sizes_m;
 
-  // GNSS goes into the model's CRS; a model CRS given only as WKT (e.g. from
-  // ALS files) that the converter cannot name falls back to the dataset's.
-  const geo::GeoConverter conv = [&] {
-    try {
-      return geo::GeoConverter(model.crs, cfg.refine.geo);
-    } catch (const InputError& e) {
-      spdlog::warn("model CRS not usable for GNSS ({}); using the dataset's {}", e.message(), ds.info.crs);
-      return geo::GeoConverter(ds.info.crs, cfg.refine.geo);
-    }
-  }();
-  RefineInputs in;
-  in.model_surfels = &model.surfels;
-  in.height_map = &model.height_map;
-  const HeightMapBlocks height_blocks = height_map_blocks(model.height_map);
-  in.height_blocks = &height_blocks;
-  in.origin = model.origin;
-  in.attitude = ds.attitude;
-  in.has_magnetometer = ds.info.attitude.has_magnetometer;
-  in.fixes = gnss_to_map_fixes(ds.gnss, conv, model.origin, ds.info.gnss.lever_arm_m, ds.attitude,
-                               cfg.refine.max_attitude_gap_s);
-  const geo::Geodetic c = conv.to_geodetic(model.origin + model.bounds_map.center());
-  in.meridian_convergence_rad = conv.meridian_convergence(c.lat_deg, c.lon_deg);
+  const RefineSetup setup = make_refine_setup(ds, model, cfg.refine);
+  RefineInputs in = setup.inputs;
   spdlog::info("refine: {} GNSS fixes in the model frame, {} attitude samples, magnetometer {}", in.fixes.size(),
                in.attitude.size(), in.has_magnetometer ? "yes" : "no (yaw searched)");
 

@@ -3,6 +3,7 @@
 // reused), every local map refined against the model as it closes
 // (refine.h), OUT/refined_gnss.csv (+ OUT/refine_hypotheses.csv on request).
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,17 @@ struct RefineRunSummary {
   double median_search_ms = 0.0;         ///< over local maps whose search ran
   std::vector<std::string> files;        ///< written
 };
+
+/// What refine_local_map needs from a dataset and a model: GNSS fixes in the
+/// model's map frame (the model's CRS; a WKT-only model CRS PROJ cannot name
+/// falls back to the dataset's), attitude, meridian convergence, magnetometer
+/// flag, and the height-map blocks (owned here; inputs points at them, so
+/// keep the setup alive while the inputs are used).
+struct RefineSetup {
+  std::unique_ptr<HeightMapBlocks> height_blocks;
+  RefineInputs inputs;
+};
+RefineSetup make_refine_setup(const io::Dataset& dataset, const model::BuiltModel& model, const RefineConfig& config);
 
 /// Runs the stage; writes into out_dir (created). The model's surfel levels
 /// replace config.odometry.local_maps.surfels.cell_sizes_m (local maps must
