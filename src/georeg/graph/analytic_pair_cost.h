@@ -18,6 +18,7 @@
 
 #include "georeg/geometry/b_spline.h"
 #include "georeg/graph/analytic_window.h"
+#include "georeg/graph/split_cost.h"
 
 namespace georeg::graph {
 
@@ -89,22 +90,8 @@ class AnalyticPairCost final : public ceres::CostFunction {
     }
 
     // combine() over [w_a, w_b, extra] with AutoDiff.
-    using JetC = ceres::Jet<double, NC>;
-    JetC ca[W], cb[W];
-    for (int r = 0; r < W; ++r) {
-      ca[r] = JetC(w[0][r], r);
-      cb[r] = JetC(w[1][r], W + r);
-    }
-    JetC ce[E > 0 ? E : 1];
-    if constexpr (E > 0)
-      for (int r = 0; r < E; ++r) ce[r] = JetC(extra[r], 2 * W + r);
-    JetC res[R];
-    if (!f_.combine(ca, cb, E > 0 ? ce : nullptr, res)) return false;
     Eigen::Matrix<double, R, NC, Eigen::RowMajor> dr;
-    for (int r = 0; r < R; ++r) {
-      residuals[r] = res[r].a;
-      dr.row(r) = res[r].v.transpose();
-    }
+    if (!combine_with_jacobian(f_, w[0], w[1], extra, residuals, dr)) return false;
 
     // Chain rule into the knot blocks (a knot shared by both windows sums both terms).
     for (int s = 0; s < 2; ++s) {

@@ -23,6 +23,32 @@
 
 namespace georeg::graph {
 
+/// combine() of F over [w_a (W), w_b (W), extra (E)] with AutoDiff: the
+/// residual and its Jacobian dr/d[w_a, w_b, extra] (R x (2 W + E)). Shared by
+/// SplitPairCost and AnalyticPairCost (analytic_pair_cost.h).
+template <class F>
+bool combine_with_jacobian(const F& f, const double* w_a, const double* w_b, const double* extra, double* residuals,
+                           Eigen::Matrix<double, F::kResiduals, 2 * F::kWindowSize + F::kExtraSize,
+                                         Eigen::RowMajor>& dr) {
+  constexpr int R = F::kResiduals, W = F::kWindowSize, E = F::kExtraSize, NC = 2 * W + E;
+  using JetC = ceres::Jet<double, NC>;
+  JetC ca[W], cb[W];
+  for (int r = 0; r < W; ++r) {
+    ca[r] = JetC(w_a[r], r);
+    cb[r] = JetC(w_b[r], W + r);
+  }
+  JetC ce[E > 0 ? E : 1];
+  if constexpr (E > 0)
+    for (int r = 0; r < E; ++r) ce[r] = JetC(extra[r], 2 * W + r);
+  JetC res[R];
+  if (!f.combine(ca, cb, E > 0 ? ce : nullptr, res)) return false;
+  for (int r = 0; r < R; ++r) {
+    residuals[r] = res[r].a;
+    dr.row(r) = res[r].v.transpose();
+  }
+  return true;
+}
+
 template <class F>
 class SplitPairCost final : public ceres::CostFunction {
  public:
@@ -74,22 +100,8 @@ class SplitPairCost final : public ceres::CostFunction {
     }
 
     // combine() over [w_a, w_b, extra].
-    using JetC = ceres::Jet<double, NC>;
-    JetC ca[W], cb[W];
-    for (int r = 0; r < W; ++r) {
-      ca[r] = JetC(wv[0][r], r);
-      cb[r] = JetC(wv[1][r], W + r);
-    }
-    JetC ce[E > 0 ? E : 1];
-    if constexpr (E > 0)
-      for (int r = 0; r < E; ++r) ce[r] = JetC(extra[r], 2 * W + r);
-    JetC res[R];
-    if (!f_.combine(ca, cb, E > 0 ? ce : nullptr, res)) return false;
     Eigen::Matrix<double, R, NC, Eigen::RowMajor> dr;
-    for (int r = 0; r < R; ++r) {
-      residuals[r] = res[r].a;
-      dr.row(r) = res[r].v.transpose();
-    }
+    if (!combine_with_jacobian(f_, wv[0].data(), wv[1].data(), extra, residuals, dr)) return false;
 
     // Chain rule into the knot blocks (a knot shared by both windows sums both terms).
     using BlockJ = Eigen::Map<Eigen::Matrix<double, R, K, Eigen::RowMajor>>;

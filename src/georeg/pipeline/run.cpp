@@ -68,6 +68,12 @@ Coverage check_inputs(const io::Dataset& ds, const model::BuiltModel& model, con
     if (f.status == sensors::GnssStatus::kNoFix) continue;
     fixes.push_back(conv.to_world(f.lat_deg, f.lon_deg, f.alt_m) - model.origin);
   }
+  if (ds.attitude.empty()) {
+    const std::string w = ds.dir + "/attitude.csv: missing or empty; the grid search needs the attitude for its "
+                                   "initial orientation ([P] III-C), so every local map will be rejected";
+    spdlog::warn("{}", w);
+    if (warnings) warnings->push_back(w);
+  }
   const Coverage c = model_coverage(fixes, model.bounds_map, cfg.coverage);
   const std::string w = require_coverage(c, model.bounds_map, cfg.coverage, model_name);
   if (!w.empty()) {
