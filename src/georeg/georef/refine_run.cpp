@@ -14,17 +14,21 @@
 
 namespace georeg::georef {
 
+geo::GeoConverter model_gnss_converter(const io::Dataset& ds, const model::BuiltModel& model,
+                                       const geo::GeoConfig& config) {
+  // A model CRS given only as WKT (e.g. from ALS files) that the converter
+  // cannot name falls back to the dataset's.
+  try {
+    return geo::GeoConverter(model.crs, config);
+  } catch (const InputError& e) {
+    spdlog::warn("model CRS not usable for GNSS ({}); using the dataset's {}", e.message(), ds.info.crs);
+    return geo::GeoConverter(ds.info.crs, config);
+  }
+}
+
 RefineSetup make_refine_setup(const io::Dataset& ds, const model::BuiltModel& model, const RefineConfig& cfg) {
-  // GNSS goes into the model's CRS; a model CRS given only as WKT (e.g. from
-  // ALS files) that the converter cannot name falls back to the dataset's.
-  const geo::GeoConverter conv = [&] {
-    try {
-      return geo::GeoConverter(model.crs, cfg.geo);
-    } catch (const InputError& e) {
-      spdlog::warn("model CRS not usable for GNSS ({}); using the dataset's {}", e.message(), ds.info.crs);
-      return geo::GeoConverter(ds.info.crs, cfg.geo);
-    }
-  }();
+  // GNSS goes into the model's CRS.
+  const geo::GeoConverter conv = model_gnss_converter(ds, model, cfg.geo);
   RefineSetup setup;
   setup.height_blocks = std::make_unique<HeightMapBlocks>(height_map_blocks(model.height_map));
   RefineInputs& in = setup.inputs;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "georeg/geo/converter.h"
 #include "georeg/georef/refine.h"
 #include "georeg/io/dataset.h"
 #include "georeg/model/model_builder.h"
@@ -29,6 +30,11 @@ struct RefineRunSummary {
   double median_search_ms = 0.0;         ///< over local maps whose search ran
   std::vector<std::string> files;        ///< written
 };
+
+/// GNSS lat/lon/h -> the model's world CRS; a model CRS known only as WKT
+/// that PROJ cannot name falls back to the dataset's CRS (with a warning).
+geo::GeoConverter model_gnss_converter(const io::Dataset& dataset, const model::BuiltModel& model,
+                                       const geo::GeoConfig& config);
 
 /// What refine_local_map needs from a dataset and a model: GNSS fixes in the
 /// model's map frame (the model's CRS; a WKT-only model CRS PROJ cannot name

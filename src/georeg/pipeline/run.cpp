@@ -41,16 +41,6 @@ class StageTimer {
   double cpu0_;
 };
 
-/// GNSS converter for the model's CRS; a model CRS known only as WKT that
-/// PROJ cannot name falls back to the dataset's (as the refine stage does).
-geo::GeoConverter model_converter(const io::Dataset& ds, const model::BuiltModel& model, const geo::GeoConfig& g) {
-  try {
-    return geo::GeoConverter(model.crs, g);
-  } catch (const InputError&) {
-    return geo::GeoConverter(ds.info.crs, g);
-  }
-}
-
 sensors::Trajectory map_to_world(const sensors::Trajectory& map, const Eigen::Vector3d& origin) {
   sensors::Trajectory w = map;
   for (auto& p : w) p.p += origin;
@@ -61,7 +51,7 @@ sensors::Trajectory map_to_world(const sensors::Trajectory& map, const Eigen::Ve
 
 Coverage check_inputs(const io::Dataset& ds, const model::BuiltModel& model, const RunConfig& cfg,
                       const std::string& model_name, std::vector<std::string>* warnings) {
-  const geo::GeoConverter conv = model_converter(ds, model, cfg.stages.refine.geo);
+  const geo::GeoConverter conv = georef::model_gnss_converter(ds, model, cfg.stages.refine.geo);
   std::vector<Eigen::Vector3d> fixes;
   fixes.reserve(ds.gnss.size());
   for (const auto& f : ds.gnss) {
