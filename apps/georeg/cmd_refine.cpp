@@ -11,8 +11,6 @@
 #include "commands.h"
 #include "stage_config.h"
 #include "georeg/georef/refine_run.h"
-#include "georeg/io/dataset.h"
-#include "georeg/model/model_cache.h"
 
 namespace georeg::cli {
 
@@ -37,11 +35,10 @@ void add_refine_command(CLI::App& app) {
   cmd->callback([a] {
     georef::RefineRunConfig cfg;
     if (!load_stage_config(a->config, cfg)) return;
-    require_option(a->data, "--data");
-    require_option(a->model, "--model");
-    require_option(a->out, "--out");
-    const io::Dataset ds = io::open_dataset(a->data);
-    const model::BuiltModel model = model::load_model_cache(model::model_cache_path(a->model));
+    // Everything that can be checked is checked before the long work starts.
+    const StageInputs in = open_stage_inputs(a->data, a->model, a->out);
+    const io::Dataset& ds = in.dataset;
+    const model::BuiltModel& model = in.model;
     a->options.quiet = global_options().quiet;
     const auto sum = georef::run_refine(ds, model, cfg, a->out, a->options);
     std::printf("%s", georef::refine_summary_text(sum).c_str());

@@ -11,8 +11,6 @@
 #include "commands.h"
 #include "stage_config.h"
 #include "georeg/common/error.h"
-#include "georeg/io/dataset.h"
-#include "georeg/model/model_cache.h"
 #include "georeg/pipeline/online.h"
 #include "georeg/pipeline/run.h"
 
@@ -44,12 +42,10 @@ void add_run_command(CLI::App& app) {
   cmd->callback([a] {
     pipeline::RunConfig cfg;
     if (!load_stage_config(a->config, cfg)) return;
-    require_option(a->data, "--data");
-    require_option(a->model, "--model");
-    require_option(a->out, "--out");
     // Everything that can be checked is checked before the long work starts.
-    const io::Dataset ds = io::open_dataset(a->data);
-    const model::BuiltModel model = model::load_model_cache(model::model_cache_path(a->model));
+    const StageInputs in = open_stage_inputs(a->data, a->model, a->out);
+    const io::Dataset& ds = in.dataset;
+    const model::BuiltModel& model = in.model;
     a->options.quiet = global_options().quiet;
     a->options.write_map = !a->no_map;
     if (a->online) {

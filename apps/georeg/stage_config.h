@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "georeg/io/config.h"
+#include "georeg/io/dataset.h"
+#include "georeg/model/model_cache.h"
 
 namespace georeg::cli {
 
@@ -41,6 +43,21 @@ bool load_stage_config(const ConfigArgs& a, Config& cfg) {
 /// CLI11's "option required" error for an empty value.
 inline void require_option(const std::string& value, const char* option) {
   if (value.empty()) throw CLI::RequiredError(option);
+}
+
+/// The inputs of the stages that need a dataset, a model and an output folder
+/// (refine, run): the three options checked, the dataset opened and validated,
+/// the model cache loaded — all before any long work.
+struct StageInputs {
+  io::Dataset dataset;
+  model::BuiltModel model;
+};
+inline StageInputs open_stage_inputs(const std::string& data, const std::string& model_dir, const std::string& out) {
+  require_option(data, "--data");
+  require_option(model_dir, "--model");
+  require_option(out, "--out");
+  // Braced initialisation runs left to right: the dataset is checked first.
+  return StageInputs{io::open_dataset(data), model::load_model_cache(model::model_cache_path(model_dir))};
 }
 
 }  // namespace georeg::cli
