@@ -1,5 +1,6 @@
 // Table I of a hand-made result folder against a hand-made truth: every
 // figure is known in advance.
+#include "common/temp_dir.h"
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -26,7 +27,7 @@ sensors::StampedPose at(double t, const Eigen::Vector3d& p) {
 
 /// Truth: x = 1000 + t (world CRS), 10 scans at 0, 0.1, ..., 0.9 s.
 struct Fixture {
-  fs::path root = fs::temp_directory_path() / "georeg_table_one";
+  fs::path root = georeg::testing::test_temp_dir();
   fs::path data = root / "data", result = root / "result";
   Fixture() {
     fs::remove_all(root);

@@ -1,6 +1,7 @@
 // The optimisation stage: odometry outputs read back as graph input (with the
 // odometry module's own writer), GNSS to the map frame (PROJ, lever arm),
 // refined rows to d_a, the two modes on a synthetic flight, bad input.
+#include "common/temp_dir.h"
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -28,8 +29,7 @@ using testing::make_flight;
 using testing::position_rmse;
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("georeg_optimize_test_" + name);
-  fs::remove_all(d);
+  const fs::path d = georeg::testing::test_temp_dir() / name;
   fs::create_directories(d);
   return d;
 }

@@ -1,4 +1,5 @@
 // GeoJSON output (RFC 7946): lon/lat order, closed rings, numbers that read back.
+#include "common/temp_dir.h"
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -21,7 +22,7 @@ std::string slurp(const std::string& p) {
 }
 
 std::string tmp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("georeg_geojson_" + name)).string();
+  return (georeg::testing::test_temp_dir() / name).string();
 }
 
 TEST(GeoJson, TrajectoryIsALineStringInLonLatOrderWithItsStamps) {

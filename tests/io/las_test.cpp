@@ -1,6 +1,7 @@
 // LAS reader/writer: files assembled byte by byte from the LAS 1.4 R15 tables
 // (independent of our writer), round trips of every version/format pair,
 // header fields the writer must set, streaming, and one test per bad input.
+#include "common/temp_dir.h"
 #include "common/expect_input_error.h"
 #include "georeg/io/las.h"
 
@@ -322,7 +323,7 @@ TEST(Las, MapCloudThroughLasKeepsMillimetresAndLabels) {
     m.intensity.push_back(10.f * i);
   }
   const Eigen::Vector3d origin(356000.0, 5655000.0, 30.0);
-  const auto path = (std::filesystem::temp_directory_path() / "georeg_las_test_map.las").string();
+  const auto path = (georeg::testing::test_temp_dir() / "map.las").string();
   LasWriteOptions o;
   o.wkt = "PROJCS[\"x\"]";
   write_las_cloud(path, m, origin, o);

@@ -1,6 +1,7 @@
 // PLY reader/writer: round trips through every format, hand-made files that
 // do not come from our writer (endianness, list skipping), and one test per
 // class of bad input.
+#include "common/temp_dir.h"
 #include "common/expect_input_error.h"
 #include "georeg/io/ply.h"
 
@@ -91,7 +92,7 @@ TEST(Ply, ScanWithoutOptionalFieldsWritesOnlyXyz) {
 }
 
 TEST(Ply, ScanFileOnDisk) {
-  const auto path = (std::filesystem::temp_directory_path() / "georeg_ply_test_scan.ply").string();
+  const auto path = (georeg::testing::test_temp_dir() / "scan.ply").string();
   const auto c = random_cloud(100, 11);
   write_scan_ply(path, c);
   const auto r = read_scan_ply(path);
@@ -264,7 +265,7 @@ TEST(Ply, MapKeepsMillimetresInTheWorldCrs) {
   m.xyz = {{0.001f, -0.002f, 0.5f}, {812.345f, 517.25f, 41.125f}};
   m.label = {2, 1};
   const MapPlyInfo info{Eigen::Vector3d(356000.0, 5655000.0, 0.0), "EPSG:25832"};
-  const auto path = (std::filesystem::temp_directory_path() / "georeg_ply_test_map.ply").string();
+  const auto path = (georeg::testing::test_temp_dir() / "map.ply").string();
   write_map_ply(path, m, info);
 
   const PlyFile raw = read_ply(path);

@@ -1,5 +1,6 @@
 // The georeferenced map: scans placed with the optimised poses, one point per
 // voxel over the whole flight, labels kept, range crop, scans without a pose.
+#include "common/temp_dir.h"
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -24,7 +25,7 @@ sensors::StampedPose pose(double t, const Eigen::Vector3d& p, double yaw = 0.0) 
 /// [0, 2), 0.05 m grid, seen from body poses at x = 0, 1, 2 (identity
 /// extrinsic, no per-point time). Scan 1 is unlabelled, the others say building.
 struct MapFixture {
-  fs::path dir = fs::temp_directory_path() / "georeg_map_test";
+  fs::path dir = georeg::testing::test_temp_dir() / "data";
   sensors::Trajectory poses{pose(0.0, {0, 0, 0}), pose(0.1, {1, 0, 0}), pose(0.2, {2, 0, 0})};
   MapFixture() {
     fs::remove_all(dir);
