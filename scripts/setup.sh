@@ -11,6 +11,7 @@ PACKAGES=(
   libcgal-dev libembree-dev libpng-dev
   libcli11-dev libyaml-cpp-dev libspdlog-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  librosbag-storage-dev libsensor-msgs-dev libgeometry-msgs-dev
 )
 # Extra packages for optional stages can be appended with GEOREG_EXTRA_PACKAGES="a b".
 if [[ -n "${GEOREG_EXTRA_PACKAGES:-}" ]]; then
