@@ -1,0 +1,94 @@
+#include "georeg/io/ouster_import.h"
+
+#include <span>
+
+#include "georeg/common/log.h"
+
+namespace georeg::io {
+
+OusterCaptureStats read_ouster_capture(const std::string& pcap_path, const OusterMetadata& meta,
+                                       const std::function<void(OusterFrame&&)>& on_frame,
+                                       const std::function<void(const OusterImuPacket&)>& on_imu) {
+  PcapReader pcap(pcap_path);
+  OusterCaptureStats s;
+  s.bytes = pcap.file_size();
+  const auto format = OusterPacketFormat::from(meta.format);
+  OusterFrameAssembler assembler(meta.format);
+  std::vector<OusterFrame> done;
+  PcapUdpDatagram d;
+  auto flush = [&] {
+    for (auto& f : done) on_frame(std::move(f));
+    done.clear();
+  };
+  while (pcap.next(d)) {
+    if (d.dst_port == meta.udp_port_lidar) {
+      ++s.lidar_packets;
+      const auto p = decode_ouster_lidar_packet(std::span<const std::uint8_t>(d.payload), format,
+                                                meta.format.columns_per_frame, pcap_path, d.record_offset);
+      assembler.add(p, done);
+      flush();
+    } else if (d.dst_port == meta.udp_port_imu) {
+      ++s.imu_packets;
+      const auto p = decode_ouster_imu_packet(std::span<const std::uint8_t>(d.payload), pcap_path, d.record_offset);
+      if (on_imu) on_imu(p);
+    } else {
+      ++s.other_port_datagrams;
+    }
+  }
+  assembler.finish(done);
+  flush();
+  s.pcap = pcap.stats();
+  s.frames = assembler.stats();
+  return s;
+}
+
+OusterImportStats import_ouster_capture(const std::string& pcap_path, const OusterMetadata& meta,
+                                        const OusterScanConfig& cfg, const std::string& out_dir, DatasetInfo info) {
+  info.lidar.model = meta.prod_line;
+  info.lidar.rings = meta.format.pixels_per_column;
+  info.lidar.columns = meta.format.columns_per_frame;
+  info.lidar.rate_hz = meta.rate_hz;
+  info.lidar.T_body_lidar = Extrinsic::from_isometry(ouster_T_imu_sensor(meta));
+  DatasetWriter writer(out_dir, info);
+  const OusterXyzTable xyz = make_ouster_xyz_table(meta);
+  OusterImportStats st;
+  bool have_stamp = false, have_imu = false;
+  double last_stamp = 0.0, last_imu = 0.0;
+  auto on_frame = [&](OusterFrame&& f) {
+    if (cfg.skip_incomplete_frames && !f.complete) {
+      ++st.frames_skipped_incomplete;
+      return;
+    }
+    sensors::Scan scan = ouster_frame_to_scan(f, xyz, cfg, st.points);
+    if (scan.cloud.empty()) {
+      ++st.frames_skipped_empty;
+      return;
+    }
+    if (have_stamp && !(scan.stamp > last_stamp)) {
+      ++st.frames_skipped_time;
+      spdlog::warn("{}: frame {} starts at {:.6f} s, not after the previous scan ({:.6f} s): skipped", pcap_path,
+                   f.frame_id, scan.stamp, last_stamp);
+      return;
+    }
+    scan.index = st.scans_written++;
+    writer.append_scan(scan);
+    have_stamp = true;
+    last_stamp = scan.stamp;
+  };
+  auto on_imu = [&](const OusterImuPacket& p) {
+    const sensors::ImuSample s = ouster_imu_sample(p);
+    if (have_imu && !(s.t > last_imu)) {
+      ++st.imu_skipped_time;
+      return;
+    }
+    writer.append_imu(s);
+    ++st.imu_written;
+    have_imu = true;
+    last_imu = s.t;
+  };
+  st.capture = read_ouster_capture(pcap_path, meta, on_frame, on_imu);
+  writer.close();
+  return st;
+}
+
+}  // namespace georeg::io

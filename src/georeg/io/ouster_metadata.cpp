@@ -1,0 +1,211 @@
+#include "georeg/io/ouster_metadata.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "georeg/common/error.h"
+
+namespace georeg::io {
+namespace {
+
+using OusterJson = nlohmann::json;
+
+// Where each field lives: the section of the nested layout ("" = top level of
+// the legacy layout).
+struct OusterMetaReader {
+  const OusterJson& root;
+  const std::string& source;
+  bool nested;
+
+  const OusterJson& section(const char* name) const {
+    if (!nested) return root;
+    auto it = root.find(name);
+    if (it == root.end() || !it->is_object())
+      throw InputError(source, InputError::field(name), "expected an object (nested metadata layout)");
+    return *it;
+  }
+  const OusterJson& get(const char* sec, const char* key) const {
+    const OusterJson& s = section(sec);
+    auto it = s.find(key);
+    if (it == s.end()) throw InputError(source, InputError::field(key), "missing");
+    return *it;
+  }
+  bool has(const char* sec, const char* key) const {
+    if (nested && !root.contains(sec)) return false;
+    return section(sec).contains(key);
+  }
+  double number(const char* sec, const char* key) const {
+    const OusterJson& v = get(sec, key);
+    if (!v.is_number() || !std::isfinite(v.get<double>()))
+      throw InputError(source, InputError::field(key), "expected a finite number");
+    return v.get<double>();
+  }
+  int integer(const char* sec, const char* key, int lo, int hi) const {
+    const OusterJson& v = get(sec, key);
+    if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi)
+      throw InputError(source, InputError::field(key),
+                       "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return static_cast<int>(v.get<long long>());
+  }
+  std::string string(const char* sec, const char* key) const {
+    const OusterJson& v = get(sec, key);
+    if (!v.is_string()) throw InputError(source, InputError::field(key), "expected a string");
+    return v.get<std::string>();
+  }
+  std::vector<double> numbers(const char* sec, const char* key, std::size_t n) const {
+    const OusterJson& v = get(sec, key);
+    const std::string expected = "expected " + std::to_string(n) + " numbers";
+    if (!v.is_array() || v.size() != n)
+      throw InputError(source, InputError::field(key),
+                       expected + ", got " + (v.is_array() ? std::to_string(v.size()) + " entries" : "no array"));
+    std::vector<double> out;
+    out.reserve(n);
+    for (const auto& x : v) {
+      if (!x.is_number() || !std::isfinite(x.get<double>()))
+        throw InputError(source, InputError::field(key), expected + ", entry " + std::to_string(out.size()) +
+                                                             " is not a finite number");
+      out.push_back(x.get<double>());
+    }
+    return out;
+  }
+  Eigen::Matrix4d matrix(const char* sec, const char* key) const {
+    const auto v = numbers(sec, key, 16);
+    Eigen::Matrix4d m;
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) m(r, c) = v[static_cast<std::size_t>(4 * r + c)];  // row-major in the JSON
+    if (m.row(3) != Eigen::RowVector4d(0, 0, 0, 1))
+      throw InputError(source, InputError::field(key), "expected a homogeneous 4x4 transform (last row 0 0 0 1)");
+    return m;
+  }
+};
+
+OusterLidarProfile ouster_profile_from_name(const std::string& name, const std::string& source) {
+  if (name == "LEGACY") return OusterLidarProfile::kLegacy;
+  if (name == "RNG15_RFL8_NIR8") return OusterLidarProfile::kRng15Rfl8Nir8;
+  throw InputError(source, InputError::field("udp_profile_lidar"),
+                   "expected LEGACY or RNG15_RFL8_NIR8 (the decoded profiles), got '" + name + "'");
+}
+
+// "1024x10" -> columns 1024, rate 10 Hz.
+void ouster_parse_lidar_mode(const std::string& mode, const std::string& source, int& columns, double& rate) {
+  const auto x = mode.find('x');
+  try {
+    if (x == std::string::npos) throw std::invalid_argument(mode);
+    std::size_t used = 0;
+    columns = std::stoi(mode.substr(0, x), &used);
+    if (used != x) throw std::invalid_argument(mode);
+    const std::string r = mode.substr(x + 1);
+    rate = std::stod(r, &used);
+    if (used != r.size() || columns <= 0 || !(rate > 0.0)) throw std::invalid_argument(mode);
+  } catch (const std::exception&) {
+    throw InputError(source, InputError::field("lidar_mode"),
+                     "expected <columns>x<rate>, e.g. 1024x10, got '" + mode + "'");
+  }
+}
+
+}  // namespace
+
+const char* ouster_profile_name(OusterLidarProfile p) {
+  switch (p) {
+    case OusterLidarProfile::kLegacy: return "LEGACY";
+    case OusterLidarProfile::kRng15Rfl8Nir8: return "RNG15_RFL8_NIR8";
+  }
+  return "?";
+}
+
+bool OusterDataFormat::in_window(int m) const {
+  if (column_window_first <= column_window_last) return m >= column_window_first && m <= column_window_last;
+  return m >= column_window_first || m <= column_window_last;  // wraps through 0
+}
+
+int OusterDataFormat::window_columns() const {
+  if (column_window_first <= column_window_last) return column_window_last - column_window_first + 1;
+  return columns_per_frame - column_window_first + column_window_last + 1;
+}
+
+OusterMetadata parse_ouster_metadata(const std::string& json_text, const std::string& source) {
+  OusterJson root;
+  try {
+    root = OusterJson::parse(json_text);
+  } catch (const OusterJson::parse_error& e) {
+    throw InputError(source, InputError::byte(e.byte), std::string("not valid JSON: ") + e.what());
+  }
+  if (!root.is_object()) throw InputError(source, "", "expected a JSON object at the top level");
+
+  const bool nested = root.contains("beam_intrinsics");
+  const OusterMetaReader r{root, source, nested};
+  // Section names of the nested layout; ignored by the legacy one.
+  const char* kBeams = "beam_intrinsics";
+  const char* kFormat = "lidar_data_format";
+  const char* kConfig = "config_params";
+  const char* kInfo = "sensor_info";
+  const char* kLidar = "lidar_intrinsics";
+  const char* kImu = "imu_intrinsics";
+  const char* kFormatSec = nested ? kFormat : "data_format";
+
+  OusterMetadata m;
+  m.source = source;
+  if (!nested) {
+    if (!root.contains("data_format") || !root["data_format"].is_object())
+      throw InputError(source, InputError::field("data_format"), "expected an object");
+    m.json_calibration_version = r.has("", "json_calibration_version")
+                                     ? r.integer("", "json_calibration_version", 0, 1000)
+                                     : 0;
+  }
+  const OusterMetaReader fr{nested ? root : root["data_format"], source, nested};
+  const char* fsec = nested ? kFormatSec : "";
+
+  auto& f = m.format;
+  f.pixels_per_column = fr.integer(fsec, "pixels_per_column", 1, 1024);
+  f.columns_per_packet = fr.integer(fsec, "columns_per_packet", 1, 1 << 12);
+  f.columns_per_frame = fr.integer(fsec, "columns_per_frame", 1, 1 << 16);
+  if (f.columns_per_frame % f.columns_per_packet != 0)
+    throw InputError(source, InputError::field("columns_per_packet"),
+                     "expected a divisor of columns_per_frame (" + std::to_string(f.columns_per_frame) + ")");
+  const auto window = fr.numbers(fsec, "column_window", 2);
+  for (double w : window)
+    if (w != std::floor(w) || w < 0 || w >= f.columns_per_frame)
+      throw InputError(source, InputError::field("column_window"),
+                       "expected two integer measurement ids in [0, columns_per_frame)");
+  f.column_window_first = static_cast<int>(window[0]);
+  f.column_window_last = static_cast<int>(window[1]);
+  const auto shifts = fr.numbers(fsec, "pixel_shift_by_row", static_cast<std::size_t>(f.pixels_per_column));
+  for (double s : shifts) f.pixel_shift_by_row.push_back(static_cast<int>(s));
+  // udp_profile_lidar: in data_format since firmware 2.2; absent before = LEGACY.
+  if (fr.has(fsec, "udp_profile_lidar"))
+    f.udp_profile_lidar = ouster_profile_from_name(fr.string(fsec, "udp_profile_lidar"), source);
+  else if (nested && r.has(kConfig, "udp_profile_lidar"))
+    f.udp_profile_lidar = ouster_profile_from_name(r.string(kConfig, "udp_profile_lidar"), source);
+  if (fr.has(fsec, "udp_profile_imu")) f.udp_profile_imu = fr.string(fsec, "udp_profile_imu");
+
+  const auto H = static_cast<std::size_t>(f.pixels_per_column);
+  m.beam_altitude_angles_deg = r.numbers(kBeams, "beam_altitude_angles", H);
+  m.beam_azimuth_angles_deg = r.numbers(kBeams, "beam_azimuth_angles", H);
+  m.lidar_origin_to_beam_origin_mm = r.number(kBeams, "lidar_origin_to_beam_origin_mm");
+  m.lidar_to_sensor_transform = r.matrix(kLidar, "lidar_to_sensor_transform");
+  m.imu_to_sensor_transform = r.matrix(kImu, "imu_to_sensor_transform");
+  m.prod_line = r.string(kInfo, "prod_line");
+  m.lidar_mode = r.string(kConfig, "lidar_mode");
+  m.udp_port_lidar = r.integer(kConfig, "udp_port_lidar", 0, 65535);
+  m.udp_port_imu = r.integer(kConfig, "udp_port_imu", 0, 65535);
+
+  int mode_columns = 0;
+  ouster_parse_lidar_mode(m.lidar_mode, source, mode_columns, m.rate_hz);
+  if (mode_columns != f.columns_per_frame)
+    throw InputError(source, InputError::field("columns_per_frame"),
+                     "expected " + std::to_string(mode_columns) + " (lidar_mode " + m.lidar_mode + ")");
+  return m;
+}
+
+OusterMetadata read_ouster_metadata(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open the file for reading");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_ouster_metadata(ss.str(), path);
+}
+
+}  // namespace georeg::io
