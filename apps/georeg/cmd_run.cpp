@@ -7,9 +7,11 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "commands.h"
 #include "stage_config.h"
+#include "georeg/bag/import_bag.h"
 #include "georeg/common/error.h"
 #include "georeg/pipeline/online.h"
 #include "georeg/pipeline/run.h"
@@ -18,7 +20,8 @@ namespace georeg::cli {
 
 void add_run_command(CLI::App& app) {
   struct Args {
-    std::string data, model, out;
+    std::string data, model, out, bag, bag_config, info;
+    std::vector<std::string> bag_overrides;
     ConfigArgs config;
     pipeline::RunOptions options;
     bool no_map = false, online = false;
@@ -30,6 +33,14 @@ void add_run_command(CLI::App& app) {
              "graph (raw and refined GNSS); writes trajectory.tum, trajectory_raw_gnss.tum, odometry.tum, "
              "gnss_raw.tum, refined_gnss.csv, trajectory.geojson, map.las, map.ply, summary.json");
   cmd->add_option("--data", a->data, "dataset folder (dataset.yaml, scans/, imu.csv, gnss.csv, attitude.csv)");
+  cmd->add_option("--bag", a->bag,
+                  "ROS1 bag instead of --data: imported into OUT/dataset first (see 'georeg import-bag')")
+      ->excludes(cmd->get_option("--data"));
+  cmd->add_option("--bag-config", a->bag_config, "YAML with the bag settings (see 'georeg import-bag --print-config')")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--bag-set", a->bag_overrides, "override a bag setting, e.g. --bag-set topics.lidar=/points");
+  cmd->add_option("--info", a->info, "with --bag: dataset.yaml with CRS, origin and sensor setup")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--model", a->model, "model folder written by 'georeg model build'");
   cmd->add_option("--out", a->out, "output folder (created)");
   add_config_options(cmd, a->config, "refine.grid.step_m=4");
@@ -42,6 +53,17 @@ void add_run_command(CLI::App& app) {
   cmd->callback([a] {
     pipeline::RunConfig cfg;
     if (!load_stage_config(a->config, cfg)) return;
+    if (!a->bag.empty()) {
+      require_option(a->model, "--model");
+      require_option(a->out, "--out");
+      bag::BagConfig bag_cfg;
+      if (!a->bag_config.empty()) io::load_config_file(a->bag_config, bag_cfg);
+      io::apply_config_overrides(bag_cfg, a->bag_overrides);
+      a->data = a->out + "/dataset";
+      const bag::ImportStats s =
+          bag::import_bag(a->bag, a->data, bag_cfg, load_bag_dataset_info(a->info), global_options().quiet);
+      std::printf("%s", bag::import_stats_text(s).c_str());
+    }
     // Everything that can be checked is checked before the long work starts.
     const StageInputs in = open_stage_inputs(a->data, a->model, a->out);
     const io::Dataset& ds = in.dataset;

@@ -6,7 +6,9 @@
 #include <vector>
 
 #include "commands.h"
+#include "georeg/bag/import_bag.h"
 #include "georeg/io/config.h"
+#include "georeg/io/dataset.h"
 #include "georeg/sim/scenario.h"
 #include "georeg/sim/simulator.h"
 
@@ -14,7 +16,7 @@ namespace georeg::cli {
 
 namespace {
 struct SimulateArgs {
-  std::string scenario, print, out, lidar_metadata;
+  std::string scenario, print, out, lidar_metadata, bag;
   std::vector<std::string> city, dem, overrides;
   long long seed = -1;
   bool list = false, no_scans = false, markdown_row = false, markdown_header = false;
@@ -35,6 +37,8 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--dem", args->dem, "DEM files for --city (default: synthesised from the buildings)");
   cmd->add_option("--lidar-metadata", args->lidar_metadata, "Ouster metadata JSON for the LiDAR beams");
   cmd->add_option("--set", args->overrides, "override a scenario field, e.g. --set flight.duration_s=60");
+  cmd->add_option("--bag", args->bag,
+                  "also write the flight as a ROS1 bag (Ouster PointCloud2, Imu, NavSatFix, DJI attitude)");
   cmd->add_flag("--no-scans", args->no_scans, "skip the LiDAR (IMU, attitude, GNSS and truth only)");
   cmd->add_flag("--markdown-row", args->markdown_row,
                 "end with one Markdown table row of the figures (bench/sim/preset_table.sh collects them)");
@@ -71,6 +75,10 @@ void add_simulate_command(CLI::App& app) {
     const sim::SimulationSummary summary = sim::simulate(s, opt);
     std::fputs(sim::summary_text(summary).c_str(), stdout);
     std::printf("  written     %s (summary: %s/simulation_summary.json)\n", args->out.c_str(), args->out.c_str());
+    if (!args->bag.empty()) {
+      const std::size_t bytes = bag::write_dataset_bag(io::open_dataset(args->out), args->bag, {}, opt.quiet);
+      std::printf("  bag         %s (%.1f MB)\n", args->bag.c_str(), double(bytes) / 1e6);
+    }
     if (args->markdown_row) std::puts(sim::summary_markdown_row(summary).c_str());
   });
 }

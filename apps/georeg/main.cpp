@@ -27,8 +27,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.parse_complete_callback([&] { set_log_level(g.log_level); });
 
+  cli::add_bag_command(app);
   cli::add_demo_command(app);
   cli::add_eval_command(app);
+  cli::add_import_ouster_command(app);
   cli::add_info_command(app);
   cli::add_model_command(app);
   cli::add_odometry_command(app);

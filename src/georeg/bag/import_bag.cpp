@@ -111,6 +111,12 @@ double median_period(std::vector<double> stamps) {
   return d[d.size() / 2];
 }
 
+/// Unit quaternions pass unchanged (bit-exact round trips); others are normalised.
+Eigen::Quaterniond unit_quaternion(const Eigen::Quaterniond& q) {
+  constexpr double kUnitTolerance = 1e-9;
+  return std::abs(q.norm() - 1.0) <= kUnitTolerance ? q : q.normalized();
+}
+
 std::string rate_text(const BagTopic& t) {
   if (t.messages < 2 || t.last_time <= t.first_time) return "-";
   char b[32];
@@ -313,7 +319,7 @@ ImportStats import_bag(const std::string& path, const std::string& out_dir, cons
       ++imu_without_orientation;
       return;
     }
-    attitude.add(sensors::AttitudeSample{t, q.normalized()}, stats);
+    attitude.add(sensors::AttitudeSample{t, unit_quaternion(q)}, stats);
   };
   v.quaternion = [&](const std::string&, double t_bag, const MsgQuaternionStamped& m) {
     progress.update(++done);
@@ -322,7 +328,7 @@ ImportStats import_bag(const std::string& path, const std::string& out_dir, cons
       ++invalid_attitude;
       return;
     }
-    attitude.add(sensors::AttitudeSample{message_time(config, t_bag, m.header), q.normalized()}, stats);
+    attitude.add(sensors::AttitudeSample{message_time(config, t_bag, m.header), unit_quaternion(q)}, stats);
   };
   v.nav_sat_fix = [&](const std::string& topic, double t_bag, const MsgNavSatFix& m) {
     progress.update(++done);

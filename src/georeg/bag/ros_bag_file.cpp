@@ -12,6 +12,8 @@
 #include <sensor_msgs/Range.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <stdexcept>
@@ -19,10 +21,19 @@
 namespace georeg::bag {
 namespace {
 
+// The double nearest to sec.nsec (ros::Time::toSec() adds nsec * 1e-9, which
+// is off by an ulp, e.g. 0.30000000000000004): a stamp written from a double
+// parsed from 9 decimals reads back as that same double.
+double ros_time_seconds(const ros::Time& t) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%u.%09u", t.sec, t.nsec);
+  return std::strtod(text, nullptr);
+}
+
 MsgHeader header_from_ros(const std_msgs::Header& h) {
   MsgHeader out;
   out.seq = h.seq;
-  out.stamp = h.stamp.toSec();
+  out.stamp = ros_time_seconds(h.stamp);
   out.frame_id = h.frame_id;
   return out;
 }
@@ -78,8 +89,8 @@ BagReader::BagReader(const std::string& path) : impl_(std::make_unique<Impl>()) 
       rosbag::View one(impl_->bag, rosbag::TopicQuery(name));
       t.messages = one.size();
       if (t.messages > 0) {
-        t.first_time = one.getBeginTime().toSec();
-        t.last_time = one.getEndTime().toSec();
+        t.first_time = ros_time_seconds(one.getBeginTime());
+        t.last_time = ros_time_seconds(one.getEndTime());
       }
       impl_->topics.push_back(t);
     }
@@ -101,7 +112,7 @@ void BagReader::read(const std::vector<std::string>& topics, const BagVisitor& v
     rosbag::View view(impl_->bag, rosbag::TopicQuery(topics));
     for (const rosbag::MessageInstance& m : view) {
       const std::string& type = m.getDataType();
-      const double t = m.getTime().toSec();
+      const double t = ros_time_seconds(m.getTime());
       const std::string& topic = m.getTopic();
       if (type == kPointCloud2Type && v.point_cloud) {
         const auto p = m.instantiate<sensor_msgs::PointCloud2>();
