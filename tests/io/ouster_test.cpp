@@ -619,6 +619,7 @@ TEST(OusterImport, WritesADatasetTheReaderAccepts) {
   EXPECT_TRUE(s.cloud.has_time());
   EXPECT_TRUE(s.cloud.has_ring());
   ASSERT_EQ(ds.imu.size(), 10u);
+  EXPECT_NEAR(ds.info.imu.rate_hz, 100.0, 1.0);  // the OS-0's IMU rate, measured from its stamps
   EXPECT_NEAR(ds.imu[0].accel.norm(), 9.81, 1.0);
   EXPECT_GT(ds.imu[0].t, s.stamp);
 }

@@ -2,6 +2,8 @@
 
 #include <span>
 
+#include <fmt/format.h>
+
 #include "georeg/common/log.h"
 
 namespace georeg::io {
@@ -86,9 +88,40 @@ OusterImportStats import_ouster_capture(const std::string& pcap_path, const Oust
     have_imu = true;
     last_imu = s.t;
   };
-  st.capture = read_ouster_capture(pcap_path, meta, on_frame, on_imu);
+  double first_imu = 0.0;
+  auto on_imu_counted = [&](const OusterImuPacket& p) {
+    on_imu(p);
+    if (st.imu_written == 1) first_imu = last_imu;
+  };
+  st.capture = read_ouster_capture(pcap_path, meta, on_frame, on_imu_counted);
+  if (st.imu_written >= 2) {  // the IMU rate as sent (100 Hz on current firmware)
+    info.imu.rate_hz = static_cast<double>(st.imu_written - 1) / (last_imu - first_imu);
+    writer.write_info(info);
+  }
   writer.close();
   return st;
+}
+
+std::string ouster_import_stats_text(const OusterImportStats& s) {
+  const auto& c = s.capture;
+  std::string out;
+  out += fmt::format("pcap: {} bytes, {} records, {} UDP datagrams ({} reassembled from {} fragments, {} incomplete)\n",
+                     c.bytes, c.pcap.records, c.pcap.udp_datagrams, c.pcap.reassembled, c.pcap.fragments,
+                     c.pcap.incomplete_fragmented);
+  out += fmt::format("skipped records: {} non-IPv4, {} non-UDP, {} cut by the snap length, {} on other ports\n",
+                     c.pcap.skipped_non_ipv4, c.pcap.skipped_non_udp, c.pcap.skipped_truncated,
+                     c.other_port_datagrams);
+  out += fmt::format("packets: {} lidar, {} IMU\n", c.lidar_packets, c.imu_packets);
+  out += fmt::format("frames: {} ({} complete), {} duplicate columns, {} valid columns outside the window\n",
+                     c.frames.frames, c.frames.complete_frames, c.frames.duplicate_columns,
+                     c.frames.out_of_window_columns);
+  out += fmt::format("scans written: {} (skipped: {} incomplete, {} empty, {} time not increasing)\n",
+                     s.scans_written, s.frames_skipped_incomplete, s.frames_skipped_empty, s.frames_skipped_time);
+  out += fmt::format("points: {} (dropped: {} zero range = no return, {} below min_range_m)\n", s.points.points,
+                     s.points.dropped_zero_range, s.points.dropped_min_range);
+  out += fmt::format("IMU samples written: {} (skipped {} with time not increasing)\n", s.imu_written,
+                     s.imu_skipped_time);
+  return out;
 }
 
 }  // namespace georeg::io

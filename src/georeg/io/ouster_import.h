@@ -53,4 +53,7 @@ struct OusterImportStats {
 OusterImportStats import_ouster_capture(const std::string& pcap_path, const OusterMetadata& meta,
                                         const OusterScanConfig& cfg, const std::string& out_dir, DatasetInfo info);
 
+/// The counts of an import as printable lines ("packets: ...\n...").
+std::string ouster_import_stats_text(const OusterImportStats& s);
+
 }  // namespace georeg::io
