@@ -157,6 +157,8 @@ void OusterFrameAssembler::add(const OusterLidarPacket& p, std::vector<OusterFra
   }
   ++current_.packets;
   const auto H = static_cast<std::size_t>(current_.rows), W = static_cast<std::size_t>(current_.cols);
+  std::vector<std::size_t>& take = take_;  // packet column -> measurement id, for the columns kept
+  take.clear();
   for (std::size_t c = 0; c < p.columns.size(); ++c) {
     const OusterColumn& col = p.columns[c];
     if (!col.valid) continue;  // the sensor sends zero-filled invalid columns outside the window
@@ -170,8 +172,13 @@ void OusterFrameAssembler::add(const OusterLidarPacket& p, std::vector<OusterFra
     current_.received[m] = 1;
     current_.timestamp_ns[m] = col.timestamp_ns;
     current_.status[m] = col.status;
-    for (std::size_t u = 0; u < H; ++u) {
-      const std::size_t src = c * H + u, dst = u * W + m;
+    take.push_back(c);
+  }
+  // Row by row: the packet's columns are adjacent measurement ids, so each row
+  // of the frame images is written as one short contiguous run.
+  for (std::size_t u = 0; u < H; ++u) {
+    for (std::size_t c : take) {
+      const std::size_t src = c * H + u, dst = u * W + p.columns[c].measurement_id;
       current_.range_mm[dst] = p.range_mm[src];
       current_.reflectivity[dst] = p.reflectivity[src];
       current_.signal[dst] = p.signal[src];

@@ -114,6 +114,7 @@ class OusterFrameAssembler {
   void close(std::vector<OusterFrame>& done);
   OusterDataFormat format_;
   OusterFrame current_;
+  std::vector<std::size_t> take_;  ///< scratch: packet columns kept by add()
   bool open_ = false;
   OusterFrameStats stats_;
 };
