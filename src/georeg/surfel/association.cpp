@@ -58,11 +58,15 @@ void associate_one(std::uint32_t si, const Surfel& s, const SurfelMap& model, st
     out.push_back({si, cand[best_i].model, 1.0, cand[best_i].W});
     return;
   }
-  // Responsibilities, computed relative to the best component (no underflow).
+  // Responsibilities, computed relative to the best component (no underflow);
+  // each exp once (log_l holds the relative likelihood afterwards).
   double sum = 0.0;
-  for (auto& c : cand) sum += std::exp(c.log_l - best);
   for (auto& c : cand) {
-    const double w = std::exp(c.log_l - best) / sum;
+    c.log_l = std::exp(c.log_l - best);
+    sum += c.log_l;
+  }
+  for (auto& c : cand) {
+    const double w = c.log_l / sum;
     if (w >= cfg.min_responsibility) out.push_back({si, c.model, w, c.W});
   }
 }
