@@ -599,6 +599,26 @@ TEST(OusterPcap, TruncatedFileNamesTheByteOffset) {
   testing::expect_input_error([&] { PcapReader x(bad); }, bad, "byte 0", "pcap magic");
 }
 
+TEST(OusterPcap, ReadsFromAStreamAndRejectsCorruptLengths) {
+  std::string all = ouster_slurp(kOusterPcap);
+  std::istringstream in(all);
+  PcapReader r(in, "mem.pcap");
+  PcapUdpDatagram d;
+  std::size_t lidar = 0, imu = 0;
+  while (r.next(d)) (d.dst_port == 7502 ? lidar : imu) += 1;
+  EXPECT_EQ(lidar, 64u);
+  EXPECT_EQ(imu, 10u);
+  EXPECT_EQ(r.file_size(), all.size());
+  // record 1's included length set to 16 MB: beyond the snap length (and the file)
+  const std::uint32_t huge = 0xffffff;
+  std::memcpy(all.data() + 8530 + 8, &huge, 4);
+  std::istringstream bad(all);
+  PcapReader r2(bad, "mem.pcap");
+  ASSERT_TRUE(r2.next(d));
+  testing::expect_input_error([&] { r2.next(d); }, "mem.pcap", "byte 8538",
+                              "record length 16777215 exceeds the snap length 65535");
+}
+
 // ---- dataset import -------------------------------------------------------------------------
 TEST(OusterImport, WritesADatasetTheReaderAccepts) {
   const auto meta = read_ouster_metadata(kOusterMeta);

@@ -12,6 +12,13 @@ OusterCaptureStats read_ouster_capture(const std::string& pcap_path, const Ouste
                                        const std::function<void(OusterFrame&&)>& on_frame,
                                        const std::function<void(const OusterImuPacket&)>& on_imu) {
   PcapReader pcap(pcap_path);
+  return read_ouster_capture(pcap, meta, on_frame, on_imu);
+}
+
+OusterCaptureStats read_ouster_capture(PcapReader& pcap, const OusterMetadata& meta,
+                                       const std::function<void(OusterFrame&&)>& on_frame,
+                                       const std::function<void(const OusterImuPacket&)>& on_imu) {
+  const std::string& pcap_path = pcap.path();
   OusterCaptureStats s;
   s.bytes = pcap.file_size();
   const auto format = OusterPacketFormat::from(meta.format);

@@ -33,6 +33,10 @@ struct OusterCaptureStats {
 OusterCaptureStats read_ouster_capture(const std::string& pcap_path, const OusterMetadata& meta,
                                        const std::function<void(OusterFrame&&)>& on_frame,
                                        const std::function<void(const OusterImuPacket&)>& on_imu);
+/// The same from an opened pcap reader (e.g. on a stream).
+OusterCaptureStats read_ouster_capture(PcapReader& pcap, const OusterMetadata& meta,
+                                       const std::function<void(OusterFrame&&)>& on_frame,
+                                       const std::function<void(const OusterImuPacket&)>& on_imu);
 
 struct OusterImportStats {
   OusterCaptureStats capture;

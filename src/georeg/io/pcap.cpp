@@ -30,11 +30,19 @@ std::uint32_t pcap_be32(const std::uint8_t* p) {
 
 }  // namespace
 
-PcapReader::PcapReader(const std::string& path) : path_(path), in_(path, std::ios::binary) {
-  if (!in_) throw InputError(path, "", "cannot open the file for reading");
-  in_.seekg(0, std::ios::end);
-  file_size_ = static_cast<std::uint64_t>(in_.tellg());
-  in_.seekg(0);
+PcapReader::PcapReader(const std::string& path) : path_(path), file_(path, std::ios::binary), in_(&file_) {
+  if (!file_) throw InputError(path, "", "cannot open the file for reading");
+  read_file_header();
+}
+
+PcapReader::PcapReader(std::istream& in, const std::string& name) : path_(name), in_(&in) { read_file_header(); }
+
+void PcapReader::read_file_header() {
+  const std::string& path = path_;
+  const auto start = in_->tellg();
+  in_->seekg(0, std::ios::end);
+  file_size_ = static_cast<std::uint64_t>(in_->tellg() - start);
+  in_->seekg(start);
   unsigned char h[kPcapFileHeader];
   if (!read_exact(h, sizeof h))
     throw InputError(path, InputError::byte(0), "expected a 24-byte pcap file header, file has " +
@@ -62,8 +70,8 @@ PcapReader::PcapReader(const std::string& path) : path_(path), in_(path, std::io
 }
 
 bool PcapReader::read_exact(void* dst, std::size_t n) {
-  in_.read(static_cast<char*>(dst), static_cast<std::streamsize>(n));
-  const auto got = static_cast<std::size_t>(in_.gcount());
+  in_->read(static_cast<char*>(dst), static_cast<std::streamsize>(n));
+  const auto got = static_cast<std::size_t>(in_->gcount());
   offset_ += got;
   return got == n;
 }
@@ -83,8 +91,8 @@ bool PcapReader::next(PcapUdpDatagram& out) {
   for (;;) {
     const std::uint64_t rec = offset_;
     unsigned char h[kPcapRecordHeader];
-    in_.read(reinterpret_cast<char*>(h), sizeof h);
-    const auto got = static_cast<std::size_t>(in_.gcount());
+    in_->read(reinterpret_cast<char*>(h), sizeof h);
+    const auto got = static_cast<std::size_t>(in_->gcount());
     offset_ += got;
     if (got == 0) {
       stats_.incomplete_fragmented += fragments_.size();
@@ -98,8 +106,12 @@ bool PcapReader::next(PcapUdpDatagram& out) {
     if (incl > kMaxRecord || (snaplen_ > 0 && incl > std::max<std::uint32_t>(snaplen_, 1u << 16)))
       throw InputError(path_, InputError::byte(rec + 8),
                        "record length " + std::to_string(incl) + " exceeds the snap length " + std::to_string(snaplen_));
-    frame_.resize(incl);
-    if (!read_exact(frame_.data(), incl))
+    bool complete = incl <= file_size_ - offset_;  // checked before allocating a corrupt length
+    if (complete) {
+      frame_.resize(incl);
+      complete = read_exact(frame_.data(), incl);
+    }
+    if (!complete)
       throw InputError(path_, InputError::byte(rec),
                        "truncated record: expected " + std::to_string(incl) + " bytes after the record header, file has " +
                            std::to_string(file_size_ - rec - kPcapRecordHeader));

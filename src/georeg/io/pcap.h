@@ -11,6 +11,7 @@
 // 16-byte record headers, and it avoids a package.
 #include <cstdint>
 #include <fstream>
+#include <istream>
 #include <map>
 #include <string>
 #include <tuple>
@@ -43,6 +44,8 @@ class PcapReader {
  public:
   /// Opens the file and reads its global header (InputError if it is not a pcap file).
   explicit PcapReader(const std::string& path);
+  /// Reads from a stream (not owned; must outlive the reader); `name` appears in errors.
+  PcapReader(std::istream& in, const std::string& name);
 
   /// Next UDP datagram; false at the end of the file.
   bool next(PcapUdpDatagram& out);
@@ -63,6 +66,7 @@ class PcapReader {
   };
   using FragmentKey = std::tuple<std::uint32_t, std::uint32_t, std::uint16_t, std::uint8_t>;
 
+  void read_file_header();
   bool read_exact(void* dst, std::size_t n);
   std::uint32_t u32(const unsigned char* p) const;
   std::uint16_t u16(const unsigned char* p) const;
@@ -71,7 +75,8 @@ class PcapReader {
   bool parse_udp(const std::uint8_t* ip_payload, std::size_t len, std::uint64_t offset, PcapUdpDatagram& out);
 
   std::string path_;
-  std::ifstream in_;
+  std::ifstream file_;
+  std::istream* in_ = nullptr;
   std::uint64_t file_size_ = 0;
   std::uint64_t offset_ = 0;
   bool swapped_ = false;
