@@ -32,7 +32,9 @@ long pose_index(const sensors::Trajectory& poses, double t) {
 
 sensors::PointCloud build_georeferenced_map(const io::Dataset& ds, const sensors::Trajectory& poses,
                                             const MapConfig& cfg, MapStats* stats_out,
-                                            const std::function<void(std::size_t, std::size_t)>& progress) {
+                                            const std::function<void(std::size_t, std::size_t)>& progress,
+                                            std::vector<Eigen::Vector3f>* sensor_origins) {
+  if (sensor_origins) sensor_origins->clear();
   if (!(cfg.voxel_m > 0.0) || cfg.scan_stride == 0 || cfg.max_range_m < cfg.min_range_m)
     throw std::invalid_argument("map: voxel_m must be > 0, scan_stride >= 1, max_range_m >= min_range_m");
   Stopwatch sw;
@@ -98,6 +100,7 @@ sensors::PointCloud build_georeferenced_map(const io::Dataset& ds, const sensors
     }
     const Eigen::Matrix3f R = T_map_b0.linear().cast<float>();
     const Eigen::Vector3f t = T_map_b0.translation().cast<float>();
+    const Eigen::Vector3f lidar_origin = (T_map_b0 * T_body_lidar.translation()).cast<float>();
     for (std::size_t j = 0; j < body.size(); ++j) {
       const Eigen::Vector3f p = R * body.xyz[j] + t;
       const Eigen::Vector3i v = filter::voxel_coord(p, inv_voxel);
@@ -106,6 +109,7 @@ sensors::PointCloud build_georeferenced_map(const io::Dataset& ds, const sensors
       voxels.insert(filter::voxel_key(v));
       if (voxels.size() == before) continue;  // voxel already has its point
       map.xyz.push_back(p);
+      if (sensor_origins) sensor_origins->push_back(lidar_origin);
       map.label.push_back(body.label[j]);
       if (body.has_intensity()) map.intensity.push_back(body.intensity[j]);
     }

@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "georeg/filter/filter_config.h"
 #include "georeg/io/dataset.h"
@@ -49,8 +50,11 @@ struct MapStats {
 /// scan stamps (ascending, as trajectory.tum minus the origin); scans whose
 /// stamp has no pose are skipped and counted. Throws InputError for
 /// malformed scan files and std::invalid_argument for a bad config.
+/// `sensor_origins` (optional) receives, per map point, the LiDAR position
+/// (map frame) of the scan it came from, at the scan's stamp.
 sensors::PointCloud build_georeferenced_map(const io::Dataset& dataset, const sensors::Trajectory& poses,
                                             const MapConfig& config, MapStats* stats = nullptr,
-                                            const std::function<void(std::size_t done, std::size_t total)>& progress = {});
+                                            const std::function<void(std::size_t done, std::size_t total)>& progress = {},
+                                            std::vector<Eigen::Vector3f>* sensor_origins = nullptr);
 
 }  // namespace georeg::pipeline

@@ -131,9 +131,10 @@ RunResult run_pipeline(const io::Dataset& ds, const model::BuiltModel& model, co
   if (opt.write_map) {
     StageTimer t(r, "map");
     Progress progress("map", ds.num_scans(), opt.quiet);
+    std::vector<Eigen::Vector3f> origins;
     const sensors::PointCloud map = build_georeferenced_map(
         ds, r.optimize.best().trajectory, cfg.map, &r.map,
-        [&](std::size_t done, std::size_t) { progress.update(done); });
+        [&](std::size_t done, std::size_t) { progress.update(done); }, cfg.changes.enabled ? &origins : nullptr);
     progress.finish();
     io::LasWriteOptions lo;
     lo.wkt = model.crs_wkt;
@@ -149,6 +150,44 @@ RunResult run_pipeline(const io::Dataset& ds, const model::BuiltModel& model, co
       r.files.push_back(out + "/map.ply");
     } else {
       r.warnings.push_back("map: no points (every scan empty or without an optimised pose)");
+    }
+    if (cfg.changes.enabled && !map.empty()) {
+      StageTimer tc(r, "changes");
+      // The map's frame (optimize origin) moved into the model's.
+      sensors::PointCloud in_model = map;
+      const Eigen::Vector3f shift = (r.optimize.origin - model.origin).cast<float>();
+      for (auto& p : in_model.xyz) p += shift;
+      for (auto& o : origins) o += shift;
+      r.change_regions = find_changes(in_model, origins, model.height_map, cfg.changes, &r.changes);
+      // Regions back into the map frame of every other output.
+      const Eigen::Vector2d back = -shift.head<2>().cast<double>();
+      for (auto& c : r.change_regions) {
+        c.centroid += back;
+        for (auto& v : c.hull) v += back;
+        c.mean_model_height_m -= shift.z();
+        c.mean_map_height_m -= shift.z();
+      }
+      const geo::GeoConverter conv(r.optimize.crs, cfg.stages.refine.geo);
+      std::vector<io::GeoRegion> regions;
+      for (const auto& c : r.change_regions) {
+        io::GeoRegion g;
+        for (const auto& v : c.hull) {
+          const Eigen::Vector3d world = Eigen::Vector3d(v.x(), v.y(), c.mean_model_height_m) + r.optimize.origin;
+          const geo::Geodetic q = conv.to_geodetic(world);
+          g.ring.push_back({0.0, q.lon_deg, q.lat_deg, q.h_m});
+        }
+        if (g.ring.size() < 3) continue;
+        g.strings = {{"kind", change_kind_name(c.kind)}};
+        g.numbers = {{"area_m2", c.area_m2},
+                     {"cells", double(c.cells)},
+                     {"mean_dz_m", c.mean_dz_m},
+                     {"max_abs_dz_m", c.max_abs_dz_m},
+                     {"mean_model_height_m", c.mean_model_height_m + r.optimize.origin.z()},
+                     {"mean_map_height_m", c.mean_map_height_m + r.optimize.origin.z()}};
+        regions.push_back(std::move(g));
+      }
+      io::write_regions_geojson(out + "/changes.geojson", regions);
+      r.files.push_back(out + "/changes.geojson");
     }
   }
   r.seconds = total.seconds();
@@ -176,6 +215,13 @@ std::string run_summary_json(const RunResult& r, const RunConfig& cfg, const std
   j["map"] = {{"scans_used", r.map.scans_used},     {"points_in", r.map.points_in},
               {"points_out", r.map.points_out},     {"points_cropped", r.map.points_cropped},
               {"points_non_finite", r.map.points_non_finite}, {"voxel_m", cfg.map.voxel_m}};
+  nlohmann::json regions = nlohmann::json::array();
+  for (const auto& c : r.change_regions)
+    regions.push_back({{"kind", change_kind_name(c.kind)}, {"area_m2", c.area_m2}, {"mean_dz_m", c.mean_dz_m},
+                       {"centroid_world", {c.centroid.x() + r.optimize.origin.x(), c.centroid.y() + r.optimize.origin.y()}}});
+  j["changes"] = {{"cells_compared", r.changes.cells_compared}, {"cells_above_model", r.changes.cells_above},
+                  {"cells_below_model", r.changes.cells_below}, {"regions", regions},
+                  {"regions_dropped_small", r.changes.regions_dropped_small}};
   nlohmann::json stages = nlohmann::json::array();
   for (const auto& s : r.stages) stages.push_back({{"name", s.name}, {"seconds", s.seconds}, {"cpu_seconds", s.cpu_seconds}});
   j["stages"] = stages;
@@ -191,6 +237,11 @@ std::string run_summary_text(const RunResult& r) {
   s << georef::refine_summary_text(r.refine) << graph::optimize_summary_text(r.optimize);
   char b[256];
   std::snprintf(b, sizeof b, "map: %zu points from %zu scans\n", r.map.points_out, r.map.scans_used);
+  s << b;
+  std::size_t above = 0, below = 0;
+  for (const auto& c : r.change_regions) (c.kind == ChangeKind::kAboveModel ? above : below) += 1;
+  std::snprintf(b, sizeof b, "changes: %zu regions where the map stands above the model, %zu where it sees below it\n",
+                above, below);
   s << b << "stages:";
   for (const auto& st : r.stages) {
     std::snprintf(b, sizeof b, " %s %.1f s,", st.name.c_str(), st.seconds);

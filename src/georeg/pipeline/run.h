@@ -12,7 +12,9 @@
 //               optimize_summary.json
 //   outputs     gnss_raw.tum (raw fixes as body positions, world CRS),
 //               trajectory.geojson (EPSG:4326), map.las + map.ply
-//               (georeferenced_map.h), summary.json (counts, timings per
+//               (georeferenced_map.h), changes.geojson (change_report.h:
+//               where the map stands above / sees below the model),
+//               summary.json (counts, timings per
 //               stage, version, the settings used)
 //
 // Output files are written as soon as their stage ends, so an error in a
@@ -27,6 +29,7 @@
 #include "georeg/graph/optimize.h"
 #include "georeg/io/dataset.h"
 #include "georeg/model/model_builder.h"
+#include "georeg/pipeline/change_report.h"
 #include "georeg/pipeline/coverage.h"
 #include "georeg/pipeline/georeferenced_map.h"
 
@@ -37,6 +40,7 @@ struct RunConfig {
   georef::RefineRunConfig stages;  ///< odometry + refine
   graph::OptimizeConfig optimize;
   MapConfig map;
+  ChangeConfig changes;
   CoverageConfig coverage;
 };
 template <class V>
@@ -45,6 +49,7 @@ void describe(V& v, RunConfig& c) {
   v.section("refine", c.stages.refine, "georeferencing of each local map ([P] III-C, III-D)");
   v.section("optimize", c.optimize, "spline pose graph ([P] III-E)");
   v.section("map", c.map, "georeferenced point-cloud map (map.las, map.ply)");
+  v.section("changes", c.changes, "model-vs-map change report (changes.geojson)");
   v.section("coverage", c.coverage, "check that the model covers the flight, before any long work");
 }
 
@@ -65,6 +70,8 @@ struct RunResult {
   georef::RefineRunSummary refine;
   graph::OptimizeRun optimize;
   MapStats map;
+  ChangeStats changes;
+  std::vector<ChangeRegion> change_regions;
   std::vector<StageTime> stages;
   std::vector<std::string> files;      ///< written, in order
   std::vector<std::string> warnings;

@@ -155,6 +155,10 @@ SimulationSummary simulate(const ScenarioConfig& s, const SimulateOptions& opt) 
   sw.reset();
   const World world = build_world(city, s.world, stream_seed(s.seed, "world"));
   RayCaster caster(world);
+  for (std::size_t i = 0; i < world.stats.removed_building_ids.size(); ++i)
+    sum.removed_buildings.emplace_back(world.stats.removed_building_ids[i], world.stats.removed_building_centres[i]);
+  for (std::size_t i = 0; i < world.stats.added_building_ids.size(); ++i)
+    sum.added_buildings.emplace_back(world.stats.added_building_ids[i], world.stats.added_building_centres[i]);
   sum.seconds_world = sw.seconds();
   spdlog::info("simulate: true world: {} triangles, {} moving objects ({:.1f} s)", world.mesh.size(),
                world.movers.size(), sum.seconds_world);
@@ -385,6 +389,13 @@ std::string summary_json(const SimulationSummary& s) {
                {"sky_blocked_max", s.sky_blocked_max},
                {"outlier_share", s.outlier_share},
                {"dropout_share", s.dropout_share}};
+  auto buildings_json = [](const auto& list) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& [id, c] : list) a.push_back({{"id", id}, {"centre_world", {c.x(), c.y()}}});
+    return a;
+  };
+  j["world_changes"] = {{"removed_buildings", buildings_json(s.removed_buildings)},
+                        {"added_buildings", buildings_json(s.added_buildings)}};
   j["dataset_bytes"] = s.dataset_bytes;
   j["bytes_per_flight_minute"] = s.bytes_per_flight_minute;
   j["seconds"] = {{"total", s.seconds_total},     {"city", s.seconds_city},

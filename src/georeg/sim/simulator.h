@@ -5,8 +5,12 @@
 // (trajectory.tum at >= 200 Hz, scans.tum, model/ with the model files,
 // gnss_truth.csv, imu_bias.csv, attitude_error.csv, scenario.yaml), plus
 // simulation_summary.json with the figures of BENCHMARKS.md.
+#include <Eigen/Core>
+
 #include <cstdint>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "georeg/sim/ouster_metadata.h"
 #include "georeg/sim/raycaster.h"
@@ -41,6 +45,9 @@ struct SimulationSummary {
   std::size_t imu_saturated = 0;
   std::uint64_t dataset_bytes = 0;
   double bytes_per_flight_minute = 0.0;
+  /// Buildings the model has and the world lacks (removed) and the reverse
+  /// (added): id and footprint centre in the world CRS, for change reports.
+  std::vector<std::pair<std::string, Eigen::Vector2d>> removed_buildings, added_buildings;
   double seconds_total = 0.0, seconds_city = 0.0, seconds_world = 0.0, seconds_trajectory = 0.0,
          seconds_model_files = 0.0, seconds_scans = 0.0, seconds_sensors = 0.0;
 };

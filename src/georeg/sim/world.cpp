@@ -243,8 +243,20 @@ World build_world(const City& city, const WorldConfig& cfg, std::uint64_t seed) 
     for (std::size_t i = 0; i < n; ++i) removed[idx[i]] = true;
     std::vector<detail::ModelBuilding> kept;
     for (std::size_t i = 0; i < buildings.size(); ++i) {
-      if (removed[i]) w.stats.removed_building_ids.push_back(buildings[i].id);
-      else kept.push_back(std::move(buildings[i]));
+      if (removed[i]) {
+        w.stats.removed_building_ids.push_back(buildings[i].id);
+        Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+        std::size_t n_v = 0;
+        for (const auto& poly : buildings[i].polygons)
+          for (const auto& ring : poly.rings)
+            for (const auto& vtx : ring) {
+              sum += vtx.head<2>();
+              ++n_v;
+            }
+        w.stats.removed_building_centres.push_back(sum / double(std::max<std::size_t>(n_v, 1)) + o2);
+      } else {
+        kept.push_back(std::move(buildings[i]));
+      }
     }
     buildings = std::move(kept);
   }
@@ -292,6 +304,7 @@ World build_world(const City& city, const WorldConfig& cfg, std::uint64_t seed) 
       occ.fill_polygon(ground_rings(mb), detail::kBuilding);
       buildings.push_back(std::move(mb));
       w.stats.added_building_ids.push_back(bi.id);
+      w.stats.added_building_centres.push_back(cw);
       ++added;
     }
     if (added < cfg.added_buildings)

@@ -180,6 +180,8 @@ struct WorldStats {
   std::vector<std::string> removed_building_ids;  ///< in the model, not in the world
   std::vector<std::string> added_building_ids;    ///< in the world, not in the model
   std::vector<model::Polygon> added_building_lod2;  ///< LoD2 of the added buildings (world CRS)
+  std::vector<Eigen::Vector2d> removed_building_centres;  ///< mean footprint vertex, world CRS (change reports)
+  std::vector<Eigen::Vector2d> added_building_centres;    ///< the same for the added buildings
   std::array<double, sensors::kNumLabels> area_m2{};  ///< static mesh + ground area per label
 };
 
