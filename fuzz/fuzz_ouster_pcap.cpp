@@ -25,10 +25,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   m.format.pixels_per_column = 16;
   m.format.columns_per_packet = 4;
   m.format.columns_per_frame = 64;
-  m.format.column_window_first = (data[0] >> 1) & 63;  // also windows that wrap through 0
+  m.format.column_window_first = (data[0] >> 1) & 63;  // also windows that wrap through 0 (bits 1-6)
   m.format.column_window_last = 40;
   m.format.pixel_shift_by_row.assign(16, 0);
-  m.format.udp_profile_lidar = (data[0] & 1) ? OusterLidarProfile::kLegacy : OusterLidarProfile::kRng15Rfl8Nir8;
+  m.format.udp_profile_lidar = (data[0] & 1)    ? OusterLidarProfile::kLegacy
+                               : (data[0] & 128) ? OusterLidarProfile::kRng19Rfl8Sig16Nir16
+                                                 : OusterLidarProfile::kRng15Rfl8Nir8;
   for (int u = 0; u < 16; ++u) {
     m.beam_altitude_angles_deg.push_back(45.0 - 6.0 * u);
     m.beam_azimuth_angles_deg.push_back(u % 2 ? 3.0 : -3.0);

@@ -18,7 +18,8 @@ void add_import_ouster_command(CLI::App& app) {
   };
   auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand(
-      "import-ouster", "decode an Ouster pcap (LEGACY or RNG15_RFL8_NIR8 lidar packets, LEGACY IMU packets) into a "
+      "import-ouster", "decode an Ouster pcap (LEGACY, RNG15_RFL8_NIR8 or RNG19_RFL8_SIG16_NIR16 lidar packets, LEGACY IMU "
+                       "packets) into a "
                        "dataset folder: scans in the sensor frame with per-point time and ring, imu.csv");
   cmd->add_option("pcap", a->pcap, "capture file (classic libpcap format)")->check(CLI::ExistingFile);
   cmd->add_option("--meta", a->meta, "the sensor's metadata JSON (beam intrinsics, data format)")

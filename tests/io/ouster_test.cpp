@@ -188,7 +188,7 @@ TEST(OusterMetadata, BadFieldsNameTheField) {
   auto profile = good;
   profile["data_format"]["udp_profile_lidar"] = "RNG19_RFL8_SIG16_NIR16_DUAL";
   testing::expect_input_error([&] { parse_ouster_metadata(profile.dump(), "m.json"); }, "m.json",
-                              "field 'udp_profile_lidar'", "LEGACY or RNG15_RFL8_NIR8");
+                              "field 'udp_profile_lidar'", "LEGACY, RNG15_RFL8_NIR8 or RNG19_RFL8_SIG16_NIR16");
   auto transform = good;
   transform["lidar_to_sensor_transform"][12] = 1.0;
   testing::expect_input_error([&] { parse_ouster_metadata(transform.dump(), "m.json"); }, "m.json",
@@ -479,6 +479,36 @@ TEST(OusterPacket, DecodesALowDataRatePacketBuiltByHand) {
   EXPECT_NEAR(scan.stamp, 5.0, 1e-12);
   EXPECT_NEAR(scan.cloud.time_s[3], 0.012207031f, 1e-7f);
   EXPECT_FLOAT_EQ(scan.cloud.intensity[0], 40.0f);
+}
+
+TEST(OusterPacket, DecodesASingleReturnPacketBuiltByHand) {
+  const auto fmt = OusterPacketFormat::from(ouster_small_format(OusterLidarProfile::kRng19Rfl8Sig16Nir16));
+  ASSERT_EQ(fmt.packet_size(), 32u + 2u * (12u + 4u * 12u) + 32u);
+  std::vector<std::uint8_t> b(fmt.packet_size(), 0);
+  ouster_put<std::uint16_t>(b, 0, 1);
+  ouster_put<std::uint16_t>(b, 2, 9);
+  for (std::size_t c = 0; c < 2; ++c) {
+    const std::size_t col = 32 + c * fmt.column_size();
+    ouster_put<std::uint64_t>(b, col, 7000000000ull + 1000ull * c);
+    ouster_put<std::uint16_t>(b, col + 8, static_cast<std::uint16_t>(4 + c));
+    ouster_put<std::uint16_t>(b, col + 10, 1);
+    for (std::size_t u = 0; u < 4; ++u) {
+      const std::size_t px = col + 12 + u * 12;
+      // 19-bit range [mm]; bits 19..23 are flags and must be masked
+      ouster_put<std::uint32_t>(b, px, 0x00f80000u | static_cast<std::uint32_t>(300000 + 1000 * u + c));
+      b[px + 4] = static_cast<std::uint8_t>(60 + u);
+      ouster_put<std::uint16_t>(b, px + 6, static_cast<std::uint16_t>(900 + u));
+      ouster_put<std::uint16_t>(b, px + 8, static_cast<std::uint16_t>(4000 + u));
+    }
+  }
+  const auto p = decode_ouster_lidar_packet(b, fmt, 8, "hand.pcap", 0);
+  EXPECT_EQ(p.frame_id, 9u);
+  EXPECT_EQ(p.columns[1].measurement_id, 5u);
+  EXPECT_EQ(p.columns[1].timestamp_ns, 7000001000ull);
+  EXPECT_EQ(p.range_mm[1 * 4 + 2], 302001u);
+  EXPECT_EQ(p.reflectivity[3], 63u);
+  EXPECT_EQ(p.signal[1], 901u);
+  EXPECT_EQ(p.near_ir[2], 4002u);
 }
 
 TEST(OusterPacket, WrongSizesAndIdsAreInputErrors) {

@@ -85,8 +85,9 @@ struct OusterMetaReader {
 OusterLidarProfile ouster_profile_from_name(const std::string& name, const std::string& source) {
   if (name == "LEGACY") return OusterLidarProfile::kLegacy;
   if (name == "RNG15_RFL8_NIR8") return OusterLidarProfile::kRng15Rfl8Nir8;
+  if (name == "RNG19_RFL8_SIG16_NIR16") return OusterLidarProfile::kRng19Rfl8Sig16Nir16;
   throw InputError(source, InputError::field("udp_profile_lidar"),
-                   "expected LEGACY or RNG15_RFL8_NIR8 (the decoded profiles), got '" + name + "'");
+                   "expected LEGACY, RNG15_RFL8_NIR8 or RNG19_RFL8_SIG16_NIR16 (the decoded profiles), got '" + name + "'");
 }
 
 // "1024x10" -> columns 1024, rate 10 Hz.
@@ -112,6 +113,7 @@ const char* ouster_profile_name(OusterLidarProfile p) {
   switch (p) {
     case OusterLidarProfile::kLegacy: return "LEGACY";
     case OusterLidarProfile::kRng15Rfl8Nir8: return "RNG15_RFL8_NIR8";
+    case OusterLidarProfile::kRng19Rfl8Sig16Nir16: return "RNG19_RFL8_SIG16_NIR16";
   }
   return "?";
 }

@@ -22,6 +22,7 @@ namespace georeg::io {
 enum class OusterLidarProfile {
   kLegacy,         ///< "LEGACY": 16-byte column header, 12-byte pixels, 4-byte column status
   kRng15Rfl8Nir8,  ///< "RNG15_RFL8_NIR8" (low data rate): 32-byte packet header/footer, 12-byte column header, 4-byte pixels
+  kRng19Rfl8Sig16Nir16,  ///< "RNG19_RFL8_SIG16_NIR16" (single return): headers as RNG15_RFL8_NIR8, 12-byte pixels
 };
 const char* ouster_profile_name(OusterLidarProfile p);
 

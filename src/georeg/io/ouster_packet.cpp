@@ -18,6 +18,7 @@ T ouster_le(const std::uint8_t* p) {
 constexpr std::uint32_t kLegacyRangeMask = 0x000fffff;  // 20 bits [mm]
 constexpr std::uint32_t kLowDataRangeMask = 0x7fff;     // 15 bits
 constexpr std::uint32_t kLowDataRangeUnitMm = 8;        // RNG15: range in units of 8 mm
+constexpr std::uint32_t kSingleRangeMask = 0x0007ffff;  // RNG19: 19 bits [mm]
 constexpr std::uint16_t kLowDataNirScale = 16;          // NIR8 → the 16-bit NIR scale of the other profiles
 constexpr std::uint32_t kColumnValidBit = 0x1;
 
@@ -37,7 +38,7 @@ OusterPacketFormat OusterPacketFormat::from(const OusterDataFormat& f) {
   } else {
     p.packet_header = 32;
     p.column_header = 12;
-    p.pixel = 4;
+    p.pixel = p.profile == OusterLidarProfile::kRng19Rfl8Sig16Nir16 ? 12 : 4;
     p.column_footer = 0;
     p.packet_footer = 32;
   }
@@ -55,6 +56,7 @@ OusterLidarPacket decode_ouster_lidar_packet(std::span<const std::uint8_t> buf, 
                          " bytes");
   const std::size_t H = f.pixels_per_column, C = f.columns_per_packet;
   const bool legacy = f.profile == OusterLidarProfile::kLegacy;
+  const bool single = f.profile == OusterLidarProfile::kRng19Rfl8Sig16Nir16;
   OusterLidarPacket p;
   const std::uint8_t* b = buf.data();
   if (!legacy) {
@@ -91,6 +93,11 @@ OusterLidarPacket decode_ouster_lidar_packet(std::span<const std::uint8_t> buf, 
       if (legacy) {
         p.range_mm[i] = ouster_le<std::uint32_t>(px) & kLegacyRangeMask;
         p.reflectivity[i] = ouster_le<std::uint16_t>(px + 4);
+        p.signal[i] = ouster_le<std::uint16_t>(px + 6);
+        p.near_ir[i] = ouster_le<std::uint16_t>(px + 8);
+      } else if (single) {
+        p.range_mm[i] = ouster_le<std::uint32_t>(px) & kSingleRangeMask;
+        p.reflectivity[i] = px[4];
         p.signal[i] = ouster_le<std::uint16_t>(px + 6);
         p.near_ir[i] = ouster_le<std::uint16_t>(px + 8);
       } else {

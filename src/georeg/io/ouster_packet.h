@@ -13,6 +13,9 @@
 //                      H × 4-byte pixel: range low 15 bits in units of 8 mm,
 //                      reflectivity u8 at byte 2, near_ir u8 at byte 3 (×16 = NIR
 //                      counts of the other profiles)]; packet footer 32 B.
+//   RNG19_RFL8_SIG16_NIR16: headers and footer as RNG15_RFL8_NIR8; 12-byte pixel:
+//                      range low 19 bits of u32 [mm], reflectivity u8 at byte 4,
+//                      signal u16 at byte 6, near_ir u16 at byte 8.
 // IMU packet (LEGACY IMU profile, 48 B): diagnostic, accelerometer and gyroscope
 //   timestamps u64 ns, acceleration xyz f32 [g], angular rate xyz f32 [deg/s].
 //
@@ -52,7 +55,7 @@ struct OusterColumn {
 
 /// One decoded lidar packet. Pixel (column c, row u) is at index c·H + u.
 struct OusterLidarPacket {
-  std::uint16_t packet_type = 0;  ///< 1 for lidar data (RNG15_RFL8_NIR8), 0 for LEGACY (has none)
+  std::uint16_t packet_type = 0;  ///< 1 for lidar data (RNG15 / RNG19 profiles), 0 for LEGACY (has none)
   std::uint32_t frame_id = 0;
   std::vector<OusterColumn> columns;
   std::vector<std::uint32_t> range_mm;

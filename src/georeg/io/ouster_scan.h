@@ -43,7 +43,7 @@ template <class V>
 void describe(V& v, OusterScanConfig& c) {
   v.field("intensity", c.intensity,
           "pixel channel stored as point intensity: reflectivity (both profiles; calibrated), signal "
-          "(LEGACY only; photon counts) or near_ir");
+          "(LEGACY, RNG19_RFL8_SIG16_NIR16; photon counts) or near_ir");
   v.field("skip_incomplete_frames", c.skip_incomplete_frames,
           "drop frames in which a column of the column window is missing (partial first/last revolution)");
   v.field("min_range_m", c.min_range_m, "drop returns closer than this [m]; range 0 (no return) is always dropped")
