@@ -24,8 +24,8 @@ model::HeightMap change_test_model() {
 
 /// What the LiDAR saw after the model was made: A stands (its real facade
 /// 0.5 m outside the LoD2 wall), B is gone (its ground is seen), C (x 40-48,
-/// y 60-66, 6 m) is new, a tree (vegetation) at (80, 80) and a 1 m car-sized
-/// bump are not structure. 0.25 m point spacing, each seen from 60 m above it.
+/// y 60-66, 6 m) is new, a tree (vegetation, 1 in 8 points mislabelled) at
+/// (80, 80) and a 1 m car-sized bump are not structure. 0.25 m point spacing, each seen from 60 m above it.
 struct ChangeTestMap {
   sensors::PointCloud m;
   std::vector<Eigen::Vector3f> origins;
@@ -47,7 +47,11 @@ ChangeTestMap change_test_map(float sensor_height = 60.0f) {
       } else if (x > 40 && x < 48 && y > 60 && y < 66) {
         add(x, y, 6.0, sensors::Label::kUnknown);
       } else if (std::hypot(x - 80, y - 80) < 3) {
-        add(x, y, 7.0, sensors::Label::kVegetation);
+        // Canopy in 8 layers; every 8th point mislabelled (the segmentation is not perfect).
+        for (int k = 0; k < 8; ++k) {
+          const bool wrong = (int(x * 4) + int(y * 4) + k) % 8 == 0;
+          add(x, y, 5.0 + 0.5 * k, wrong ? sensors::Label::kOther : sensors::Label::kVegetation);
+        }
       } else if (x > 10 && x < 14 && y > 80 && y < 82) {
         add(x, y, 1.0, sensors::Label::kOther);
       } else {
@@ -89,6 +93,10 @@ TEST(ChangeReport, ARemovedBuildingAndANewOneAreTheOnlyRegions) {
   ChangeConfig no_margin;
   no_margin.wall_margin_m = 0.0;
   EXPECT_EQ(find_changes(map.m, map.origins, change_test_model(), no_margin).size(), 3u);
+  // The tree's mislabelled points alone would make it a new structure.
+  ChangeConfig any_share;
+  any_share.min_structure_share = 0.0;
+  EXPECT_EQ(find_changes(map.m, map.origins, change_test_model(), any_share).size(), 3u);
 }
 
 TEST(ChangeReport, ARoofNeverSeenFromAboveIsNotMissing) {

@@ -15,6 +15,7 @@ struct ChangeCell {
   int points = 0;
   int above = 0;    ///< points above model_near_max + dz
   int pierced = 0;  ///< rays through the model roof to a point dz below it
+  int above_skipped = 0;  ///< vegetation / person / vehicle points above model_near_max + dz
   float map_max = -std::numeric_limits<float>::infinity();
   double map_sum = 0.0;
   int flag = -1;  ///< ChangeKind or -1
@@ -111,15 +112,16 @@ std::vector<ChangeRegion> find_changes(const sensors::PointCloud& map,
   for (std::size_t i = 0; i < map.size(); ++i) {
     const Eigen::Vector3f& p = map.xyz[i];
     if (!p.allFinite()) continue;
+    ChangeCell& cell = at(int(std::floor((p.x() - origin.x()) / c)), int(std::floor((p.y() - origin.y()) / c)));
+    if (std::isnan(cell.model_max)) continue;
     if (cfg.skip_vegetation_and_movers && map.has_label()) {
       const auto l = static_cast<sensors::Label>(map.label[i]);
       if (l == sensors::Label::kVegetation || l == sensors::Label::kPerson || l == sensors::Label::kVehicle) {
         ++st.points_skipped_by_label;
+        if (p.z() > cell.model_near_max + dz) ++cell.above_skipped;
         continue;
       }
     }
-    ChangeCell& cell = at(int(std::floor((p.x() - origin.x()) / c)), int(std::floor((p.y() - origin.y()) / c)));
-    if (std::isnan(cell.model_max)) continue;
     ++cell.points;
     cell.map_sum += p.z();
     cell.map_max = std::max(cell.map_max, p.z());
@@ -140,7 +142,9 @@ std::vector<ChangeRegion> find_changes(const sensors::PointCloud& map,
   for (auto& cell : grid) {
     if (cell.points < cfg.min_points) continue;
     ++st.cells_compared;
-    if (cell.above >= cfg.min_points) {
+    // Mostly tree above the model: a few mislabelled leaves are no building.
+    const bool structure = double(cell.above) >= cfg.min_structure_share * double(cell.above + cell.above_skipped);
+    if (cell.above >= cfg.min_points && structure) {
       cell.flag = int(ChangeKind::kAboveModel);
       cell.dz = cell.map_max - cell.model_max;
       ++st.cells_above;

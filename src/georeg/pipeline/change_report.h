@@ -9,7 +9,9 @@
 //   above: at least min_points map points higher than dz over the highest
 //          model height within wall_margin_m (so facade offsets, overhangs
 //          and balconies of the real building around its LoD2 wall are not
-//          news);
+//          news), and most of the points up there not labelled vegetation,
+//          person or vehicle (a tree with some mislabelled leaves is no
+//          building);
 //   below: at least min_points map points whose ray from the sensor pierced
 //          the model's roof: the sensor above the roof, the point dz or more
 //          below it, and the ray crossing the roof height where the model has
@@ -39,6 +41,7 @@ struct ChangeConfig {
   double min_area_m2 = 8.0;          ///< smaller regions are dropped [m²]
   double wall_margin_m = 2.0;        ///< "above" compares with the model's highest point this close [m]
   bool skip_vegetation_and_movers = true;  ///< leave out points labelled vegetation, person, vehicle
+  double min_structure_share = 0.5;  ///< of a cell's points above the model, the share not vegetation/movers
 };
 template <class V>
 void describe(V& v, ChangeConfig& c) {
@@ -55,6 +58,10 @@ void describe(V& v, ChangeConfig& c) {
       .range(0.0, 20.0);
   v.field("skip_vegetation_and_movers", c.skip_vegetation_and_movers,
           "leave out map points labelled vegetation, person or vehicle (not in a building model)");
+  v.field("min_structure_share", c.min_structure_share,
+          "a cell is above the model only if this share of its points above it are not vegetation / person / "
+          "vehicle (a tree with a few mislabelled points is no new building)")
+      .range(0.0, 1.0);
 }
 
 enum class ChangeKind { kAboveModel, kBelowModel };
