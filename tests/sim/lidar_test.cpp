@@ -8,6 +8,8 @@
 #include <set>
 
 #include "georeg/common/error.h"
+#include "georeg/io/ouster_metadata.h"
+#include "georeg/io/ouster_scan.h"
 #include "georeg/sim/lidar_model.h"
 #include "georeg/sim/world.h"
 #include "sim/sim_test_util.h"
@@ -100,6 +102,26 @@ TEST(OusterBeamModel, FollowsTheDocumentedFormula) {
   EXPECT_NEAR(o.norm(), n, 1e-12);
   EXPECT_NEAR((p - o).norm(), 10.0 - n, 1e-9);
   EXPECT_NEAR((p - o).normalized().dot(beam_direction(b, 100, 5)), 1.0, 1e-12);
+}
+
+TEST(OusterBeamModel, TheSimulatorsBeamsAreTheCaptureDecodersBeams) {
+  // What the simulator casts (sim::ouster_xyz, lidar frame, then
+  // lidar_to_sensor) and what a real capture decodes to (io's XYZ table,
+  // sensor frame) must be one model, or simulated and real scans differ.
+  const OusterBeams b = load_ouster_metadata(test::ouster_json());
+  const io::OusterMetadata meta = io::read_ouster_metadata(test::ouster_json());
+  const io::OusterXyzTable table = io::make_ouster_xyz_table(meta);
+  ASSERT_EQ(table.rows, b.rings());
+  ASSERT_EQ(table.cols, b.columns);
+  double worst = 0.0;
+  for (int u = 0; u < table.rows; u += 7)
+    for (int m = 0; m < table.cols; m += 13)
+      for (const double r : {0.5, 7.25, 80.0}) {
+        const std::size_t k = std::size_t(u) * std::size_t(table.cols) + std::size_t(m);
+        const Eigen::Vector3d decoded = r * table.direction[k] + table.offset_m[k];
+        worst = std::max(worst, (b.lidar_to_sensor * ouster_xyz(b, m, u, r) - decoded).norm());
+      }
+  EXPECT_LT(worst, 1e-9);
 }
 
 /// Every point's direction, reconstructed from the point and its column/ring, is the table's.
