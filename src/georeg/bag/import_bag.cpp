@@ -141,18 +141,24 @@ std::string utm_crs_for(double lat_deg, double lon_deg) {
   return (lat_deg >= 0.0 ? "EPSG:326" : "EPSG:327") + std::string(zone < 10 ? "0" : "") + std::to_string(zone);
 }
 
-BagInspection inspect_bag(const std::string& path, const BagConfig& config) {
-  BagInspection out;
-  out.path = path;
-  std::unique_ptr<BagReader> reader;
+namespace {
+
+/// Opens the bag; a librosbag error becomes an InputError naming it.
+std::unique_ptr<BagReader> open_bag(const std::string& path) {
   try {
-    reader = std::make_unique<BagReader>(path);
+    return std::make_unique<BagReader>(path);
   } catch (const std::runtime_error& e) {
     throw InputError(path, "", std::string("cannot read it as a ROS1 bag (") + e.what() +
                                    "); a truncated or unindexed bag can be repaired with `rosbag reindex`");
   }
-  out.file_size = reader->file_size();
-  out.topics = reader->topics();
+}
+
+/// inspect_bag on a bag already opened (import reads the same reader on).
+BagInspection inspect_opened_bag(const BagReader& reader, const std::string& path, const BagConfig& config) {
+  BagInspection out;
+  out.path = path;
+  out.file_size = reader.file_size();
+  out.topics = reader.topics();
   for (const char* role : kRoleNames)
     out.roles.push_back(choose_topic(path, out.topics, role, configured_topic(config.topics, role), out.notes));
   if (out.role("lidar").topic.empty())
@@ -186,6 +192,12 @@ BagInspection inspect_bag(const std::string& path, const BagConfig& config) {
                           (known ? "" : ": georeg does not read this message type"));
   }
   return out;
+}
+
+}  // namespace
+
+BagInspection inspect_bag(const std::string& path, const BagConfig& config) {
+  return inspect_opened_bag(*open_bag(path), path, config);
 }
 
 std::string bag_info_text(const BagInspection& b) {
@@ -231,8 +243,9 @@ std::string import_stats_text(const ImportStats& s) {
 ImportStats import_bag(const std::string& path, const std::string& out_dir, const BagConfig& config,
                        const std::optional<io::DatasetInfo>& given_info, bool quiet) {
   const Stopwatch clock;
-  const BagInspection insp = inspect_bag(path, config);
-  const BagReader reader(path);
+  const std::unique_ptr<BagReader> opened = open_bag(path);
+  const BagReader& reader = *opened;
+  const BagInspection insp = inspect_opened_bag(reader, path, config);
   ImportStats stats;
   stats.bytes = insp.file_size;
 
