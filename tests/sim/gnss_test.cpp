@@ -93,7 +93,7 @@ TEST(GnssModel, MultipathGrowsWhereTheSkyIsBlockedAndPointsAwayFromTheFacade) {
   EXPECT_EQ(open_max, 0.0);
   EXPECT_GT(canyon_sum / canyon_n, 0.6 * c.multipath_max_m);
   EXPECT_GT(canyon_max, 0.8 * c.multipath_max_m);
-  EXPECT_LT(canyon_max, c.multipath_max_m * (1.0 + 4.0 * c.multipath_variation));
+  EXPECT_LE(canyon_max, c.multipath_max_m + 1e-9);  // the random variation never exceeds the maximum
   EXPECT_LT(canyon_x / canyon_n, -0.3 * c.multipath_max_m);  // pushed away from the east facade
 }
 

@@ -78,6 +78,32 @@ TEST(TrajectoryGenerator, HoversTurnsAndRevisits) {
   EXPECT_LT(closest_later, 3.0);
 }
 
+TEST(TrajectoryGenerator, LoopAreaAndStartAtTheVisitPoint) {
+  // A tile larger than the flight: the loop is laid in its north-east part and
+  // starts at the place to visit (the real-tile canyon route, route_focus.h).
+  const auto city = grid_city();
+  FlightConfig c = city_flight();
+  c.duration_s = 60.0;
+  c.loop_radius_fraction = 0.5;
+  FlightEnvironment env = city.environment();
+  env.loop_area = Eigen::AlignedBox2d(Eigen::Vector2d(100, 100), Eigen::Vector2d(200, 200));
+  const Eigen::Vector2d visit(128.0, 156.0);  // street x in [120, 136], beside a block
+  env.visit_points = {visit};
+  env.start_at_visit_points = true;
+  const GeneratedTrajectory g = generate_trajectory(c, env, 4, "test");
+  ASSERT_FALSE(g.route.points.empty());
+  EXPECT_LT((g.route.points.front().head<2>() - visit).norm(), 3.0);
+  double within = 0.0, total = 0.0;
+  const Eigen::AlignedBox2d near_area(Eigen::Vector2d(84, 84), Eigen::Vector2d(200, 200));
+  for (double t = g.truth.t_begin(); t <= g.truth.t_end(); t += 0.5, total += 1.0)
+    within += near_area.contains(g.truth.state(t).p_map.head<2>()) ? 1.0 : 0.0;
+  EXPECT_GT(within / total, 0.95);
+  // Without the start rule the loop starts at an anchor of the ellipse.
+  env.start_at_visit_points = false;
+  const GeneratedTrajectory h = generate_trajectory(c, env, 4, "test");
+  EXPECT_GT((h.route.points.front().head<2>() - visit).norm(), 10.0);
+}
+
 TEST(TrajectoryGenerator, MultirotorTiltsIntoItsAcceleration) {
   const auto city = grid_city();
   const GeneratedTrajectory g = generate_trajectory(city_flight(), city.environment(), 3, "test");

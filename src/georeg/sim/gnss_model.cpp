@@ -122,7 +122,10 @@ std::vector<GnssEpoch> simulate_gnss(const TrueTrajectory& truth, double t_begin
     // wandering direction and magnitude.
     const SkyView view = sky ? sky(e.antenna_map) : SkyView{};
     e.blocked_fraction = view.blocked_fraction;
-    const double target = multipath_target(view.blocked_fraction, c) * std::max(0.0, 1.0 + mp_factor.value());
+    // The random factor varies the size below the configured maximum, never
+    // beyond it: multipath_max_m is the largest offset of the flight ([P] III-C).
+    const double target = std::min(c.multipath_max_m, multipath_target(view.blocked_fraction, c) *
+                                                          std::max(0.0, 1.0 + mp_factor.value()));
     Eigen::Vector2d away = -view.blocked_direction;
     const double one_sided = std::min(1.0, away.norm());
     const double base_angle = one_sided > 1e-6 ? std::atan2(away.y(), away.x()) : 0.0;

@@ -34,7 +34,7 @@ struct GnssConfig {
   double bias_vertical_sigma_m = 2.0;    ///< stationary σ vertical [m]
   double bias_tau_s = 300.0;             ///< correlation time [s]
   // multipath / NLOS where the sky is blocked
-  double multipath_max_m = 16.0;           ///< offset at (and beyond) full blocking [m] ([P] III-C: 16 m)
+  double multipath_max_m = 16.0;           ///< offset at (and beyond) full blocking, never exceeded [m] ([P] III-C: 16 m)
   double multipath_onset_fraction = 0.15;  ///< blocked sky fraction below which there is none
   double multipath_full_fraction = 0.6;    ///< blocked sky fraction giving multipath_max_m
   double multipath_tau_s = 8.0;            ///< time constant with which the offset follows the sky [s]
@@ -72,7 +72,8 @@ void describe(V& v, GnssConfig& c) {
       .range(0.0, 100.0);
   v.field("bias_tau_s", c.bias_tau_s, "Gauss-Markov bias: correlation time [s]").range(0.0, 1e6);
   v.field("multipath_max_m", c.multipath_max_m,
-          "multipath offset at full sky blocking [m] ([P] III-C saw up to 16 m)").range(0.0, 1000.0);
+          "multipath offset at full sky blocking and the largest horizontal offset of the flight (the random "
+          "variation stays below it) [m] ([P] III-C saw up to 16 m)").range(0.0, 1000.0);
   v.field("multipath_onset_fraction", c.multipath_onset_fraction,
           "blocked sky fraction below which there is no multipath").range(0.0, 1.0);
   v.field("multipath_full_fraction", c.multipath_full_fraction,

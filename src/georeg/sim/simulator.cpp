@@ -20,6 +20,7 @@
 #include "georeg/sim/city_files.h"
 #include "georeg/sim/gauss_markov.h"
 #include "georeg/sim/raycaster.h"
+#include "georeg/sim/route_focus.h"
 
 namespace georeg::sim {
 
@@ -120,7 +121,7 @@ io::DatasetInfo dataset_info(const ScenarioConfig& s, const City& city, const Ou
 
 }  // namespace
 
-FlightEnvironment flight_environment(const City& city, const RayCaster& caster, bool visit_canyons) {
+FlightEnvironment flight_environment(const ScenarioConfig& s, const City& city, const RayCaster& caster) {
   FlightEnvironment env;
   const Eigen::Vector2d o = city.origin.head<2>();
   env.bounds = Eigen::AlignedBox2d(city.bounds.min() - o, city.bounds.max() - o);
@@ -128,10 +129,48 @@ FlightEnvironment flight_environment(const City& city, const RayCaster& caster, 
   env.top_z = [&caster](double x, double y) { return caster.surface_height(x, y); };
   env.clearance = [&caster](const Eigen::Vector3d& p, double r) { return caster.clearance(p, r); };
   env.obstacle_mesh = &caster.world().mesh;
-  if (visit_canyons)
+  if (s.visit_canyon_streets)
     for (const Street& st : city.streets)
       if (st.canyon)
         for (double f : {0.3, 0.7}) env.visit_points.push_back((1.0 - f) * st.a + f * st.b - o);
+  if (city.synthetic) return env;
+
+  // Tiles read from files: a loop around the most built-up part, or for a
+  // canyon flight around the tiles' most sky-blocked street point, passing
+  // the most blocked ones near it.
+  const RouteFocusConfig& rf = s.model_city.route;
+  const Eigen::AlignedBox2d area = densest_building_area(city, rf.area_m, rf.density_step_m);
+  env.loop_area = Eigen::AlignedBox2d(area.min() - o, area.max() - o);
+  if (s.visit_canyon_streets && s.flight.route == RouteMode::kAuto && rf.canyon_points > 0) {
+    const double clearance = s.flight.limits.min_clearance_m + s.flight.clearance_margin_m;
+    const auto find = [&](const Eigen::AlignedBox2d& where, int count) {
+      RouteFocusConfig one = rf;
+      one.canyon_points = count;
+      return canyon_points(caster, where, s.flight.height_agl_m, clearance, one, s.gnss.sky_elevation_mask_deg,
+                           s.gnss.sky_rays, s.gnss.multipath_onset_fraction);
+    };
+    const auto deepest = find(env.bounds, 1);
+    if (deepest.empty()) {
+      spdlog::warn("simulate: visit_canyon_streets: no street point of the tiles has more than {:.0f} % of its "
+                   "sky blocked at {:.1f} m above ground; the flight has no canyon",
+                   100.0 * s.gnss.multipath_onset_fraction, s.flight.height_agl_m);
+    } else {
+      // The loop square around the deepest point, kept inside the bounds.
+      const Eigen::Vector2d half = 0.5 * env.bounds.sizes().cwiseMin(Eigen::Vector2d::Constant(rf.area_m));
+      const Eigen::Vector2d c =
+          deepest.front().xy_map.cwiseMax(env.bounds.min() + half).cwiseMin(env.bounds.max() - half);
+      env.loop_area = Eigen::AlignedBox2d(c - half, c + half);
+      env.start_at_visit_points = true;
+      for (const CanyonPoint& p : find(env.loop_area, rf.canyon_points)) {
+        env.visit_points.push_back(p.xy_map);
+        spdlog::info("simulate: canyon point (map {:.0f}, {:.0f}): {:.0f} % of the sky blocked at {:.1f} m above "
+                     "ground", p.xy_map.x(), p.xy_map.y(), 100.0 * p.blocked_fraction, s.flight.height_agl_m);
+      }
+    }
+  }
+  spdlog::info("simulate: auto route laid in {:.0f} x {:.0f} m around map ({:.0f}, {:.0f}){}",
+               env.loop_area.sizes().x(), env.loop_area.sizes().y(), env.loop_area.center().x(),
+               env.loop_area.center().y(), env.visit_points.empty() ? " (densest buildings)" : " (deepest canyon)");
   return env;
 }
 
@@ -165,7 +204,7 @@ SimulationSummary simulate(const ScenarioConfig& s, const SimulateOptions& opt) 
 
   // True trajectory.
   sw.reset();
-  const FlightEnvironment env = flight_environment(city, caster, s.visit_canyon_streets);
+  const FlightEnvironment env = flight_environment(s, city, caster);
   const GeneratedTrajectory flight = generate_trajectory(s.flight, env, stream_seed(s.seed, "flight"), source);
   const TrueTrajectory& truth = flight.truth;
   sum.seconds_trajectory = sw.seconds();

@@ -59,9 +59,12 @@ OusterBeams scenario_beams(const ScenarioConfig& s);
 
 /// What the trajectory generator knows of the true world (map frame): the
 /// city bounds, ground and top heights and clearance from the ray caster, the
-/// world mesh for thin obstacles, and (visit_canyons) two points on every
-/// canyon street. `caster` must outlive the result.
-FlightEnvironment flight_environment(const City& city, const RayCaster& caster, bool visit_canyons);
+/// world mesh for thin obstacles, and (s.visit_canyon_streets) two points on
+/// every canyon street. A city read from files larger than
+/// s.model_city.route.area_m gets a loop area around its densest buildings
+/// and, for canyon scenarios, the most sky-blocked street points in it
+/// (route_focus.h). `caster` must outlive the result.
+FlightEnvironment flight_environment(const ScenarioConfig& s, const City& city, const RayCaster& caster);
 
 /// Runs the scenario. Throws InputError for a bad scenario / impossible
 /// flight, std::runtime_error for unwritable output.

@@ -364,9 +364,10 @@ Route plan_auto_route(const FlightConfig& c, const FlightEnvironment& env, Rng& 
                      "no free space to fly at " + fmt(agl_min) + " m above ground with " + fmt(r_req) +
                          " m clearance (min_clearance_m + clearance_margin_m) inside the city bounds");
 
-  // Loop anchors on an ellipse around the centre, snapped into free space.
-  const Eigen::Vector2d centre = env.bounds.center();
-  const Eigen::Vector2d half = 0.5 * env.bounds.sizes() * c.loop_radius_fraction;
+  // Loop anchors on an ellipse around the centre of the loop area, snapped into free space.
+  const Eigen::AlignedBox2d& area = env.loop_area.isEmpty() ? env.bounds : env.loop_area;
+  const Eigen::Vector2d centre = area.center();
+  const Eigen::Vector2d half = 0.5 * area.sizes() * c.loop_radius_fraction;
   const double phase = rng.uniform(0.0, 2.0 * kPi);
   std::vector<std::size_t> anchors;
   for (int k = 0; k < c.loop_anchors; ++k) {
@@ -385,12 +386,36 @@ Route plan_auto_route(const FlightConfig& c, const FlightEnvironment& env, Rng& 
     };
     for (std::size_t cell : anchors)
       ordered.push_back({angle_of(g.centre(static_cast<int>(cell % g.nx), static_cast<int>(cell / g.nx))), cell});
-    for (const auto& p : env.visit_points) ordered.push_back({angle_of(p), nearest_in_component(g, comp, p)});
+    std::vector<std::size_t> visit_cells;
+    for (const auto& p : env.visit_points) {
+      visit_cells.push_back(nearest_in_component(g, comp, p));
+      ordered.push_back({angle_of(p), visit_cells.back()});
+    }
     std::stable_sort(ordered.begin(), ordered.end(),
                      [](const auto& a, const auto& b) { return a.first < b.first; });
     anchors.clear();
-    for (const auto& [a, cell] : ordered)
+    std::vector<std::size_t> visit_at;  // positions of visit points in the loop
+    for (const auto& [a, cell] : ordered) {
       if (anchors.empty() || anchors.back() != cell) anchors.push_back(cell);
+      if (std::find(visit_cells.begin(), visit_cells.end(), cell) != visit_cells.end() &&
+          (visit_at.empty() || visit_at.back() != anchors.size() - 1))
+        visit_at.push_back(anchors.size() - 1);
+    }
+    // Start at the visit point after the longest stretch without one, so the
+    // visit points come first and together.
+    if (env.start_at_visit_points && !visit_at.empty()) {
+      const std::size_t n = anchors.size();
+      std::size_t start = visit_at.front(), longest = 0;
+      for (std::size_t k = 0; k < visit_at.size(); ++k) {
+        const std::size_t prev = visit_at[(k + visit_at.size() - 1) % visit_at.size()];
+        const std::size_t gap = (visit_at[k] + n - prev - 1) % n + 1;
+        if (gap > longest) {
+          longest = gap;
+          start = visit_at[k];
+        }
+      }
+      std::rotate(anchors.begin(), anchors.begin() + static_cast<std::ptrdiff_t>(start), anchors.end());
+    }
   }
   if (anchors.size() < 2)
     throw InputError(source, InputError::field("flight.loop_radius_fraction"),

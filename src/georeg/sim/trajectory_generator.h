@@ -209,6 +209,11 @@ struct FlightEnvironment {
   std::function<double(const Eigen::Vector3d& p, double radius)> clearance;
   /// Auto route: places the loop must pass (e.g. canyon streets), map frame.
   std::vector<Eigen::Vector2d> visit_points;
+  /// Auto route: the area the loop is laid out in (map frame); empty = bounds.
+  Eigen::AlignedBox2d loop_area;
+  /// Auto route: the loop starts at the first visit point (in loop order), so
+  /// a flight shorter than one lap still passes them.
+  bool start_at_visit_points = false;
   /// Optional: the true world's static triangles (map frame, World::mesh).
   /// The auto planner also blocks every grid cell touched by a triangle that
   /// reaches above the lowest flight height minus min_clearance_m: thin

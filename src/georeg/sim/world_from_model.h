@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "georeg/sim/city_generator.h"
+#include "georeg/sim/route_focus.h"
 
 namespace georeg::sim {
 
@@ -17,6 +18,7 @@ struct ModelCityConfig {
   int idw_neighbours = 8;         ///< buildings taken into account per DEM cell
   double origin_rounding_m = 100.0;  ///< map origin = lower-left corner rounded down to this [m]
   double storey_height_m = 3.0;   ///< assumed floor-to-floor height (interior floors, windows) [m]
+  RouteFocusConfig route;         ///< where the auto route flies in the tiles
 };
 
 template <class V>
@@ -31,6 +33,7 @@ void describe(V& v, ModelCityConfig& c) {
   v.field("origin_rounding_m", c.origin_rounding_m, "map origin = lower-left corner rounded down to this [m]")
       .range(1.0, 1.0e5);
   v.field("storey_height_m", c.storey_height_m, "assumed storey height of real buildings [m]").range(2.0, 10.0);
+  v.section("route", c.route, "where the auto route flies in tiles larger than a flight");
 }
 
 /// Reads the model files (model::read_city_model: CityGML or CityJSON by

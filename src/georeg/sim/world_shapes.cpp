@@ -6,7 +6,7 @@
 
 namespace georeg::sim::detail {
 namespace {
-Eigen::Vector3f f(const Eigen::Vector3d& v) { return v.cast<float>(); }
+Eigen::Vector3f shape_f(const Eigen::Vector3d& v) { return v.cast<float>(); }
 }  // namespace
 
 void add_box(Mesh& m, const Eigen::Isometry3d& T, const Eigen::Vector3d& h, sensors::Label l) {
@@ -15,7 +15,7 @@ void add_box(Mesh& m, const Eigen::Isometry3d& T, const Eigen::Vector3d& h, sens
     c[i] = T * Eigen::Vector3d((i & 1) ? h.x() : -h.x(), (i & 2) ? h.y() : -h.y(), (i & 4) ? h.z() : -h.z());
   // Faces as quads (outward winding).
   const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& k : q) m.add_quad(f(c[k[0]]), f(c[k[1]]), f(c[k[2]]), f(c[k[3]]), l);
+  for (const auto& k : q) m.add_quad(shape_f(c[k[0]]), shape_f(c[k[1]]), shape_f(c[k[2]]), shape_f(c[k[3]]), l);
 }
 
 void add_prism(Mesh& m, const Eigen::Vector3d& base, double r, double h, int sides, sensors::Label l) {
@@ -23,8 +23,8 @@ void add_prism(Mesh& m, const Eigen::Vector3d& base, double r, double h, int sid
   for (int i = 0; i < sides; ++i) {
     const double a0 = 2.0 * std::numbers::pi * i / sides, a1 = 2.0 * std::numbers::pi * (i + 1) / sides;
     const Eigen::Vector3d d0(r * std::cos(a0), r * std::sin(a0), 0.0), d1(r * std::cos(a1), r * std::sin(a1), 0.0);
-    m.add_quad(f(base + d0), f(base + d1), f(top + d1), f(top + d0), l);
-    m.add_triangle(f(top), f(top + d0), f(top + d1), l);
+    m.add_quad(shape_f(base + d0), shape_f(base + d1), shape_f(top + d1), shape_f(top + d0), l);
+    m.add_triangle(shape_f(top), shape_f(top + d0), shape_f(top + d1), l);
   }
 }
 
@@ -37,7 +37,7 @@ void add_blob(Mesh& m, const Eigen::Vector3d& c, const Eigen::Vector3d& radii, c
                             {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
                             {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
   const int base = static_cast<int>(m.vertices.size());
-  for (const auto& p : v) m.vertices.push_back(f(c + R * (p.normalized().cwiseProduct(radii))));
+  for (const auto& p : v) m.vertices.push_back(shape_f(c + R * (p.normalized().cwiseProduct(radii))));
   for (const auto& fc : faces) {
     m.triangles.emplace_back(base + fc[0], base + fc[1], base + fc[2]);
     m.labels.push_back(l);
