@@ -4,7 +4,9 @@
 # `georeg eval`. Rows are collected in WORK/table_one.md (docs/results.md).
 #
 #   bench/pipeline/table_one.sh [WORK=/tmp/georeg_table_one] [SCENARIO ...]
-#   (default scenarios: ci campus canyon outliers no-magnetometer vegetation)
+#   (default scenarios: ci campus canyon outliers no-magnetometer vegetation;
+#   a SCENARIO may be a scenario YAML file, e.g. bench/pipeline/nrw-campus.yaml:
+#   its row is named after the file)
 # GEOREG=path/to/georeg overrides the binary (default build/release/apps/georeg/georeg).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -15,10 +17,11 @@ scenarios=("$@")
 [ ${#scenarios[@]} -gt 0 ] || scenarios=(ci campus canyon outliers no-magnetometer vegetation)
 mkdir -p "$work"
 rows=()
-for s in "${scenarios[@]}"; do
+for scenario in "${scenarios[@]}"; do
+  s=$(basename "$scenario" .yaml)
   data="$work/$s/flight" model="$work/$s/model" result="$work/$s/result"
   if [ ! -f "$data/simulation_summary.json" ]; then
-    "$georeg" -q simulate --scenario "$s" --out "$data" > "$work/$s.simulate.log"
+    "$georeg" -q simulate --scenario "$scenario" --out "$data" > "$work/$s.simulate.log"
   fi
   if [ ! -f "$model/model.georeg" ]; then
     # CityGML + DEM; the ALS file only when there is no CityGML (the vegetation
