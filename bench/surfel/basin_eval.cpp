@@ -71,6 +71,7 @@ struct BasinOptions {
   double max_translation_m = 1.5, max_rotation_deg = 5.0;
   double tol_translation_m = 0.05, tol_rotation_deg = 0.2;
   bool yaw_mode = false, shell = false;
+  bool recentre = false;  // rebuild each local map in a frame centred on it (experiment)
   std::vector<int> threads{1, 2};
   int check_grid_search = 10;
 };
@@ -83,8 +84,9 @@ struct BasinLocalMap {
   double a_err_t = 0.0, a_err_r = 0.0;                       // T_a vs truth
   double kappa_local = 0.0, kappa_model = 0.0, s_W = 0.0;    // at T_a
   int a_iterations = 0;
-  std::size_t surfels_finest = 0;
+  std::size_t surfels_finest = 0, walls_finest = 0;  // walls: |n_z| < 0.5
   std::vector<Eigen::Isometry3d> T_a_levels;                 // T_a after each level
+  Eigen::Vector3d a_dt = Eigen::Vector3d::Zero(), a_dr_deg = Eigen::Vector3d::Zero();  // T_a - truth, map axes
 };
 
 struct BasinTrial {
@@ -173,6 +175,29 @@ std::vector<double> basin_shared_cells(const georeg::surfel::SurfelMap& model, c
   return out;
 }
 
+// --recentre: the local map's points, surfels and poses in a frame shifted by c
+// (its centre rounded to a multiple of the coarsest model cell, so the cells
+// and surfels are the same as in the odom frame): odom' = odom - c. The
+// right-perturbation tangent of the registration then rotates about a point
+// near the map instead of the odom origin (up to ~200 m away on a flight).
+void basin_recentre(georeg::odometry::LocalMap& m, const georeg::surfel::SurfelMap& model) {
+  double coarsest = 0.0;
+  for (std::size_t l = 0; l < model.num_levels(); ++l) coarsest = std::max(coarsest, model.cell_size(l));
+  const Eigen::Vector3d c = (m.center_odom / coarsest).array().round().matrix() * coarsest;
+  const Eigen::Vector3f cf = c.cast<float>();
+  georeg::surfel::SurfelMap sm(m.surfels.config());
+  for (auto& s : m.scans) {
+    for (auto& p : s.points_odom) p -= cf;
+    s.origin_odom -= c;
+    s.T_odom_body.translation() -= c;
+    sm.add(s.points_odom, Eigen::Isometry3d::Identity());
+  }
+  sm.finalize();
+  m.surfels = std::move(sm);
+  m.center_odom -= c;
+  m.T_odom_body_ref.translation() -= c;
+}
+
 std::vector<int> basin_parse_ints(const std::string& s) {
   std::vector<int> out;
   std::stringstream ss(s);
@@ -186,6 +211,10 @@ int basin_parse(int argc, char** argv, BasinOptions& o) {
     const std::string k = argv[i];
     if (k == "--shell") {
       o.shell = true;
+      continue;
+    }
+    if (k == "--recentre") {
+      o.recentre = true;
       continue;
     }
     if (i + 1 >= argc) {
@@ -267,14 +296,18 @@ int main(int argc, char** argv) {
                      !Tb ? "no truth pose" : "no shared surfel level");
         continue;
       }
+      if (o.recentre) basin_recentre(b.map, model.surfels);
       Eigen::Isometry3d T_map_body = *Tb;
       T_map_body.translation() -= model.origin;
-      b.T_true = T_map_body * b.map.T_odom_body_ref.inverse();
+      b.T_true = T_map_body * b.map.T_odom_body_ref.inverse();  // (recentred: the shift is in T_odom_body_ref)
       b.p_body = b.map.T_odom_body_ref.translation();
       const auto ra = basin_grid_search_registration(model.surfels, b.map.surfels, b.T_true, grid, cells, &b.T_a_levels);
       b.T_a = ra.T_model_scene;
       b.a_iterations = ra.iterations;
       basin_pose_error(b.T_a, b.T_true, b.p_body, b.a_err_t, b.a_err_r);
+      b.a_dt = b.T_a * b.p_body - b.T_true * b.p_body;
+      const Eigen::AngleAxisd aa(b.T_a.linear() * b.T_true.linear().transpose());
+      b.a_dr_deg = aa.axis() * aa.angle() / kBasinDegToRad;
       const auto slip = gr::georef::slippage(model.surfels, b.map.surfels, b.T_a, grid.registration.association,
                                              cfg.refine.acceptance.slippage);
       b.kappa_local = slip.kappa_local;
@@ -289,6 +322,7 @@ int main(int argc, char** argv) {
       b.s_W = gr::georef::plausibility_score(model.height_map, rays, b.T_a, cfg.refine.plausibility).s_W;
       const std::size_t fl = b.map.surfels.num_levels() - 1;
       b.surfels_finest = b.map.surfels.surfels(fl).size();
+      for (const auto& sf : b.map.surfels.surfels(fl)) b.walls_finest += std::abs(sf.normal.z()) < 0.5 ? 1 : 0;
       b.map.scans.clear();  // only the surfels are registered
       b.map.ground_points_odom.clear();
       usable.push_back(std::move(b));
@@ -375,8 +409,8 @@ int main(int argc, char** argv) {
                 o.data.c_str(), usable.size(), o.trials, o.yaw_mode ? "yaw (horizontal + yaw)" : "3d (ball + any axis)",
                 o.shell ? " (shell: exactly the maximum)" : "", o.max_translation_m, o.max_rotation_deg,
                 o.tol_translation_m, o.tol_rotation_deg, static_cast<unsigned long long>(o.seed));
-    std::printf("\n| map | t_ref [s] | finest surfels | T_a vs truth [m / deg] | kappa local / model | s_W | trials | ok (a) | ok (b) |\n"
-                "|---|---|---|---|---|---|---|---|---|\n");
+    std::printf("\n| map | t_ref [s] | finest surfels (walls, abs(n_z) < 0.5) | T_a vs truth [m / deg] | T_a - truth: dx dy dz [m], rx ry rz [deg] (map axes) | kappa local / model | s_W | trials | ok (a) | ok (b) |\n"
+                "|---|---|---|---|---|---|---|---|---|---|\n");
     for (std::size_t m = 0; m < usable.size(); ++m) {
       const BasinLocalMap& b = usable[m];
       int n = 0, a = 0, bb = 0;
@@ -386,8 +420,9 @@ int main(int argc, char** argv) {
           a += t.ok_a;
           bb += t.ok_b;
         }
-      std::printf("| %zu | %.1f | %zu | %.3f / %.3f | %.1f / %.1f | %.3f | %d | %d | %d |\n", b.map.id, b.map.t_ref,
-                  b.surfels_finest, b.a_err_t, b.a_err_r, b.kappa_local, b.kappa_model, b.s_W, n, a, bb);
+      std::printf("| %zu | %.1f | %zu (%zu) | %.3f / %.3f | %+.3f %+.3f %+.3f, %+.2f %+.2f %+.2f | %.1f / %.1f | %.3f | %d | %d | %d |\n",
+                  b.map.id, b.map.t_ref, b.surfels_finest, b.walls_finest, b.a_err_t, b.a_err_r, b.a_dt.x(), b.a_dt.y(), b.a_dt.z(),
+                  b.a_dr_deg.x(), b.a_dr_deg.y(), b.a_dr_deg.z(), b.kappa_local, b.kappa_model, b.s_W, n, a, bb);
     }
 
     // Summary.
