@@ -12,6 +12,7 @@ PACKAGES=(
   libcli11-dev libyaml-cpp-dev libspdlog-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   librosbag-storage-dev libsensor-msgs-dev libgeometry-msgs-dev
+  chromium  # the report test opens georeg report's HTML in headless Chromium (issue 8)
 )
 # Extra packages for optional stages can be appended with GEOREG_EXTRA_PACKAGES="a b".
 if [[ -n "${GEOREG_EXTRA_PACKAGES:-}" ]]; then

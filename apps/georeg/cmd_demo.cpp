@@ -14,6 +14,7 @@
 #include "georeg/io/dataset.h"
 #include "georeg/model/model_cache.h"
 #include "georeg/pipeline/run.h"
+#include "georeg/report/report.h"
 #include "georeg/sim/scenario.h"
 #include "georeg/sim/simulator.h"
 
@@ -67,17 +68,24 @@ void add_demo_command(CLI::App& app) {
     std::ofstream(result + "/summary.json") << pipeline::run_summary_json(r, cfg, data, model_dir);
     std::printf("%s", pipeline::run_summary_text(r).c_str());
 
-    std::printf("demo 4/4: Table I against the simulator's ground truth\n\n");
+    std::printf("demo 4/4: Table I against the simulator's ground truth, and the report\n\n");
     const eval::TableOne t = eval::evaluate_result(result, ds, {}, a->scenario);
     const std::string md = eval::table_one_markdown({t});
     std::ofstream(result + "/table_one.md") << md;
     std::ofstream(result + "/eval.json") << eval::table_one_json(t);
     std::printf("%s\n", md.c_str());
+    report::ReportInputs ri;
+    ri.result_dir = result;
+    ri.dataset = &ds;
+    ri.model = &model;
+    ri.name = a->scenario;
+    const report::ReportOutput rep = report::write_report(ri);
     std::printf("flight %.0f s simulated in %.0f s; pipeline %.0f s (%.2fx real time)\n", sim_summary.flight_s, sim_s,
                 r.seconds, r.seconds / std::max(sim_summary.flight_s, 1e-9));
     std::printf("results in %s: trajectory.tum, trajectory.geojson (QGIS), map.las (CloudCompare, QGIS), "
                 "table_one.md, eval.json\n",
                 result.c_str());
+    std::printf("report: %s (open it in a browser; figures also as PNG beside it)\n", rep.html.c_str());
   });
 }
 

@@ -27,6 +27,7 @@ void add_model_command(CLI::App& app);
 void add_odometry_command(CLI::App& app);
 void add_optimize_command(CLI::App& app);
 void add_refine_command(CLI::App& app);
+void add_report_command(CLI::App& app);
 void add_run_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 

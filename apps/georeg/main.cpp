@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   cli::add_odometry_command(app);
   cli::add_optimize_command(app);
   cli::add_refine_command(app);
+  cli::add_report_command(app);
   cli::add_run_command(app);
   cli::add_simulate_command(app);
 

@@ -89,20 +89,27 @@ TableOne evaluate_result(const std::string& result_dir, const io::Dataset& ds, c
   TableOne t;
   t.name = name.empty() ? result.filename().string() : name;
 
-  t.raw_gnss = position_error(raw_gnss_world(result, ds), *ds.truth_trajectory, cfg.truth_max_gap_s);
+  // Per-pose errors kept for the report; the columns summarise them.
+  const auto errors_of = [&](const sensors::Trajectory& est, const sensors::Trajectory& truth,
+                             std::vector<ErrorSample>& keep) {
+    keep = position_errors(est, truth, cfg.truth_max_gap_s);
+    return summarize(keep, est.size() - keep.size());
+  };
+  t.raw_gnss = errors_of(raw_gnss_world(result, ds), *ds.truth_trajectory, t.errors.raw_gnss);
 
   if (fs::exists(result / "refined_gnss.csv")) {
     std::vector<ErrorSample> acc;
     t.local_maps = count_local_maps(io::read_refined_gnss((result / "refined_gnss.csv").string()),
                                     *ds.truth_trajectory, cfg, acc);
     t.refined = summarize(acc, t.local_maps.accepted - acc.size());
+    t.errors.refined = std::move(acc);
   } else {
     t.notes.push_back("no refined_gnss.csv: refined GNSS and local maps not evaluated");
   }
 
   if (fs::exists(result / "trajectory_raw_gnss.tum"))
-    t.optimised_raw = position_error(io::read_tum((result / "trajectory_raw_gnss.tum").string()), *ds.truth_scans,
-                                     cfg.truth_max_gap_s);
+    t.optimised_raw = errors_of(io::read_tum((result / "trajectory_raw_gnss.tum").string()), *ds.truth_scans,
+                                t.errors.optimised_raw);
   else
     t.notes.push_back("no trajectory_raw_gnss.tum: optimisation with raw GNSS not evaluated");
 
@@ -115,7 +122,7 @@ TableOne evaluate_result(const std::string& result_dir, const io::Dataset& ds, c
   }
   if (mode == "refined" && fs::exists(result / "trajectory.tum"))
     t.optimised_refined =
-        position_error(io::read_tum((result / "trajectory.tum").string()), *ds.truth_scans, cfg.truth_max_gap_s);
+        errors_of(io::read_tum((result / "trajectory.tum").string()), *ds.truth_scans, t.errors.optimised_refined);
   else
     t.notes.push_back(mode != "refined" ? "trajectory.tum is the raw-GNSS solution (no accepted local map)"
                                         : "no trajectory.tum: optimisation with refined GNSS not evaluated");

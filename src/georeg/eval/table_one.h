@@ -52,9 +52,15 @@ struct LocalMapCounts {
   double median_search_ms = 0.0;     ///< rows whose grid search ran
 };
 
+/// The per-pose errors behind Table I's four columns (estimate − truth, by stamp).
+struct ErrorSeries {
+  std::vector<ErrorSample> raw_gnss, refined, optimised_raw, optimised_refined;
+};
+
 struct TableOne {
   std::string name;
   PositionError raw_gnss, refined, optimised_raw, optimised_refined;
+  ErrorSeries errors;  ///< for figures (georeg report: error over time)
   LocalMapCounts local_maps;
   std::optional<odometry::DriftResult> odometry_drift;
   std::size_t gnss_rejected = 0;                          ///< raw-mode fixes the gate rejected
