@@ -4,6 +4,7 @@
 
 #include "commands.h"
 #include "georeg/common/error.h"
+#include "georeg/common/huge_pages.h"
 #include "georeg/common/log.h"
 #include "georeg/common/version.h"
 
@@ -16,6 +17,7 @@ GlobalOptions& global_options() {
 
 int main(int argc, char** argv) {
   using namespace georeg;
+  keep_freed_memory_for_reuse();
   CLI::App app{
       "georeg: georeferences UAV LiDAR maps by registering them against CityGML/CityJSON "
       "building models and a DEM, then fuses odometry, IMU and GNSS in a B-spline pose graph."};

@@ -3,6 +3,10 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include <cstdint>
 
 namespace georeg {
@@ -17,6 +21,13 @@ void advise_huge_pages(void* data, std::size_t bytes) {
 #else
   (void)data;
   (void)bytes;
+#endif
+}
+
+void keep_freed_memory_for_reuse() {
+#if defined(__GLIBC__) && defined(M_MMAP_THRESHOLD) && defined(M_TRIM_THRESHOLD)
+  mallopt(M_MMAP_THRESHOLD, static_cast<int>(kMallocMmapThresholdBytes));  // a hint: errors ignored
+  mallopt(M_TRIM_THRESHOLD, static_cast<int>(kMallocTrimThresholdBytes));
 #endif
 }
 

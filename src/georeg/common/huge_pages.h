@@ -19,6 +19,18 @@ inline constexpr std::size_t kHugePageMinBytes = std::size_t{8} << 20;
 /// small ranges or when the hint is unsupported).
 void advise_huge_pages(void* data, std::size_t bytes);
 
+/// Allocator settings for a long-running process: glibc hands blocks above its
+/// (dynamic, ≤ 32 MiB) mmap threshold back to the kernel on free and trims the
+/// heap top beyond its trim threshold, so per-scan working arrays of a few MiB
+/// come back as fresh pages every scan — ~10^3 page faults per scan, 11 % of
+/// the odometry's CPU (`georeg odometry` on campus: 153 k → 35 k minor faults
+/// per 100 scans). Raising both keeps freed memory for reuse; peak RSS is
+/// unchanged, the resident size just no longer falls between stages.
+/// Called once by the CLI's main(); a no-op where mallopt is unavailable.
+inline constexpr std::size_t kMallocMmapThresholdBytes = std::size_t{256} << 20;  ///< larger blocks still use mmap
+inline constexpr std::size_t kMallocTrimThresholdBytes = std::size_t{1} << 30;    ///< free heap kept before trimming
+void keep_freed_memory_for_reuse();
+
 /// v.reserve(n) followed by the advice on the new, still untouched storage.
 template <class T, class A>
 void reserve_huge(std::vector<T, A>& v, std::size_t n) {
