@@ -106,6 +106,13 @@ RunSummary run_odometry(const io::Dataset& ds, const OdometryRunConfig& cfg, con
     ++sum.local_maps;
     if (cb.on_local_map) cb.on_local_map(std::move(*m));
   };
+  // A scan joins its local map (filter, voxel grid, surfels when the map
+  // closes) on a worker while the odometry registers the next scan; scans
+  // join in order and maps are emitted in order, so the result is the same.
+  std::future<std::optional<LocalMap>> joining;
+  auto finish_joining = [&] {
+    if (joining.valid()) emit_map(joining.get());
+  };
 
   for (std::size_t i = 0; i < n; ++i) {
     sensors::Scan scan = opt.prefetch ? next.get() : load(i);
@@ -141,10 +148,18 @@ RunSummary run_odometry(const io::Dataset& ds, const OdometryRunConfig& cfg, con
     last_pos = o.T_odom_body.translation();
     has_last = true;
     if (cb.on_scan) cb.on_scan(o);
-    if (maps) emit_map(maps->add(o.index, o.stamp, o.T_odom_body, ps.points_body, T_body_lidar.translation()));
+    if (maps) {
+      finish_joining();
+      joining = std::async(std::launch::async,
+                           [&maps, index = o.index, stamp = o.stamp, T = o.T_odom_body,
+                            points = std::move(ps.points_body), lidar = Eigen::Vector3d(T_body_lidar.translation())] {
+                             return maps->add(index, stamp, T, points, lidar);
+                           });
+    }
     progress.update(i + 1);
   }
   if (maps) {
+    finish_joining();
     emit_map(maps->finish());
     sum.local_maps_dropped = maps->dropped();
   }
