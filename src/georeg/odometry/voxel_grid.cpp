@@ -1,5 +1,7 @@
 #include "georeg/odometry/voxel_grid.h"
 
+#include <tbb/parallel_invoke.h>
+
 #include <cmath>
 #include <cstdint>
 
@@ -34,33 +36,77 @@ bool pack(const Eigen::Vector3f& p, double inv, std::uint64_t& key) {
   return true;
 }
 
+/// Open addressing with linear probing, at most half full (a scan of 131 k
+/// points: ~10x faster than std::unordered_set, which allocates per voxel).
+class VoxelKeyTable {
+ public:
+  explicit VoxelKeyTable(std::size_t points) {
+    std::size_t capacity = 64;
+    while (capacity < 2 * points) capacity *= 2;
+    slots_.assign(capacity, kEmptySlot);
+    mask_ = capacity - 1;
+  }
+  /// True when the key was new.
+  bool insert(std::uint64_t key) {
+    std::uint64_t h = mix(key) & mask_;
+    while (slots_[h] != kEmptySlot && slots_[h] != key) h = (h + 1) & mask_;
+    if (slots_[h] == key) return false;
+    slots_[h] = key;
+    return true;
+  }
+  bool contains(std::uint64_t key) const {
+    std::uint64_t h = mix(key) & mask_;
+    while (slots_[h] != kEmptySlot && slots_[h] != key) h = (h + 1) & mask_;
+    return slots_[h] == key;
+  }
+
+ private:
+  std::vector<std::uint64_t> slots_;
+  std::uint64_t mask_ = 0;
+};
+
+/// First point per voxel among points [begin, end), ascending.
+std::vector<std::size_t> voxel_first_per_voxel(const std::vector<Eigen::Vector3f>& points, std::size_t begin,
+                                               std::size_t end, double inv, VoxelKeyTable& table) {
+  std::vector<std::size_t> kept;
+  for (std::size_t i = begin; i < end; ++i) {
+    std::uint64_t key;
+    if (!points[i].allFinite() || !pack(points[i], inv, key)) continue;
+    if (table.insert(key)) kept.push_back(i);
+  }
+  return kept;
+}
+
+/// Clouds of at least this many points are hashed as two halves in parallel;
+/// the second half's voxels already seen in the first are dropped after, so
+/// the kept indices are the same as one sequential pass.
+constexpr std::size_t kVoxelParallelMinPoints = 20000;
+
 }  // namespace
 
 std::vector<std::size_t> voxel_downsample_indices(const std::vector<Eigen::Vector3f>& points,
                                                   double voxel_m) {
-  std::vector<std::size_t> kept;
   if (!(voxel_m > 0.0)) {
+    std::vector<std::size_t> kept;
     kept.reserve(points.size());
     for (std::size_t i = 0; i < points.size(); ++i)
       if (points[i].allFinite()) kept.push_back(i);
     return kept;
   }
   const double inv = 1.0 / voxel_m;
-  // Open addressing with linear probing, at most half full (a scan of 131 k
-  // points: ~10x faster than std::unordered_set, which allocates per voxel).
-  std::size_t capacity = 64;
-  while (capacity < 2 * points.size()) capacity *= 2;
-  std::vector<std::uint64_t> slots(capacity, kEmptySlot);
-  const std::uint64_t mask = capacity - 1;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    std::uint64_t key;
-    if (!points[i].allFinite() || !pack(points[i], inv, key)) continue;
-    std::uint64_t h = mix(key) & mask;
-    while (slots[h] != kEmptySlot && slots[h] != key) h = (h + 1) & mask;
-    if (slots[h] == kEmptySlot) {
-      slots[h] = key;
-      kept.push_back(i);
-    }
+  const std::size_t n = points.size();
+  if (n < kVoxelParallelMinPoints) {
+    VoxelKeyTable table(n);
+    return voxel_first_per_voxel(points, 0, n, inv, table);
+  }
+  const std::size_t mid = n / 2;
+  VoxelKeyTable first(mid), second(n - mid);
+  std::vector<std::size_t> kept, kept_second;
+  tbb::parallel_invoke([&] { kept = voxel_first_per_voxel(points, 0, mid, inv, first); },
+                       [&] { kept_second = voxel_first_per_voxel(points, mid, n, inv, second); });
+  for (const std::size_t i : kept_second) {
+    std::uint64_t key = 0;
+    if (pack(points[i], inv, key) && !first.contains(key)) kept.push_back(i);  // packs: it was kept
   }
   return kept;
 }
