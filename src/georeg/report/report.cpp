@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "georeg/common/error.h"
+#include "georeg/common/markup.h"
 #include "georeg/io/refined_gnss.h"
 #include "georeg/io/tum.h"
 #include "georeg/pipeline/georeferenced_map.h"
@@ -114,21 +115,7 @@ std::string report_now_utc() {
 
 }  // namespace
 
-std::string html_escape(const std::string& s) {
-  std::string o;
-  o.reserve(s.size());
-  for (char c : s) {
-    switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      case '\'': o += "&#39;"; break;
-      default: o += c;
-    }
-  }
-  return o;
-}
+std::string html_escape(const std::string& s) { return markup_escape(s); }
 
 ReportOutput write_report(const ReportInputs& in, const ReportConfig& cfg) {
   const fs::path result(in.result_dir);

@@ -10,24 +10,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "georeg/common/markup.h"
+
 namespace georeg::sim {
 namespace {
-
-std::string xml_escape(const std::string& s) {
-  std::string o;
-  o.reserve(s.size());
-  for (char c : s) {
-    switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      case '\'': o += "&apos;"; break;
-      default: o += c;
-    }
-  }
-  return o;
-}
 
 /// gml:id must be an XML NCName: letters, digits, '_', '-', '.'; not starting with a digit.
 std::string ncname(const std::string& s) {
@@ -65,7 +51,7 @@ void write_ring(std::ostream& out, const std::vector<Eigen::Vector3d>& ring, con
 }
 
 void write_polygon(std::ostream& out, const model::Polygon& p, const std::string& id, const Coord& c) {
-  out << "<gml:Polygon gml:id=\"" << xml_escape(id) << "\"><gml:exterior>";
+  out << "<gml:Polygon gml:id=\"" << markup_escape(id) << "\"><gml:exterior>";
   write_ring(out, p.rings[0], c);
   out << "</gml:exterior>";
   for (std::size_t r = 1; r < p.rings.size(); ++r) {
@@ -108,7 +94,7 @@ std::string citygml_string(const std::vector<model::Polygon>& polygons, const st
          "http://schemas.opengis.net/citygml/building/2.0/building.xsd\">\n"
          "<gml:name>georeg simulated city</gml:name>\n";
   if (!order.empty()) {
-    out << "<gml:boundedBy><gml:Envelope srsName=\"" << xml_escape(crs) << "\" srsDimension=\"3\"><gml:lowerCorner>";
+    out << "<gml:boundedBy><gml:Envelope srsName=\"" << markup_escape(crs) << "\" srsDimension=\"3\"><gml:lowerCorner>";
     coord.put(out, lo.x()); out << ' '; coord.put(out, lo.y()); out << ' '; coord.put(out, lo.z());
     out << "</gml:lowerCorner><gml:upperCorner>";
     coord.put(out, hi.x()); out << ' '; coord.put(out, hi.y()); out << ' '; coord.put(out, hi.z());
@@ -122,14 +108,14 @@ std::string citygml_string(const std::vector<model::Polygon>& polygons, const st
         zmin = std::min(zmin, v.z());
         zmax = std::max(zmax, v.z());
       }
-    out << "<core:cityObjectMember><bldg:Building gml:id=\"" << xml_escape(ncname(b)) << "\">\n";
+    out << "<core:cityObjectMember><bldg:Building gml:id=\"" << markup_escape(ncname(b)) << "\">\n";
     out << "<bldg:measuredHeight uom=\"m\">";
     coord.put(out, zmax - zmin);
     out << "</bldg:measuredHeight>\n";
     if (options.write_solid) {
       out << "<bldg:lod2Solid><gml:Solid><gml:exterior><gml:CompositeSurface>";
       for (const auto& [p, id] : polys)
-        if (p->type != model::SurfaceType::kOther) out << "<gml:surfaceMember xlink:href=\"#" << xml_escape(id) << "\"/>";
+        if (p->type != model::SurfaceType::kOther) out << "<gml:surfaceMember xlink:href=\"#" << markup_escape(id) << "\"/>";
       out << "</gml:CompositeSurface></gml:exterior></gml:Solid></bldg:lod2Solid>\n";
     }
     bool any_other = false;
@@ -153,7 +139,7 @@ std::string citygml_string(const std::vector<model::Polygon>& polygons, const st
         case model::SurfaceType::kClosure: tag = "bldg:ClosureSurface"; break;
         case model::SurfaceType::kOther: continue;
       }
-      out << "<bldg:boundedBy><" << tag << " gml:id=\"" << xml_escape(id) << "_surface\"><bldg:lod2MultiSurface><gml:MultiSurface><gml:surfaceMember>";
+      out << "<bldg:boundedBy><" << tag << " gml:id=\"" << markup_escape(id) << "_surface\"><bldg:lod2MultiSurface><gml:MultiSurface><gml:surfaceMember>";
       write_polygon(out, *p, id, coord);
       out << "</gml:surfaceMember></gml:MultiSurface></bldg:lod2MultiSurface></" << tag << "></bldg:boundedBy>\n";
     }
