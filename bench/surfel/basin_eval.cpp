@@ -33,6 +33,10 @@
 //   (b) the truth (the simulated world has facade offsets vs the model, so the
 //       model optimum is not the truth).
 // Converged when both errors are within --tol-translation-m (0.05) / --tol-rotation-deg (0.2).
+// Experiments (not what the grid search does): --recentre (each local map in a
+// frame centred on itself), --fine-points VOXEL_M (finest level point-to-surfel
+// with the local map's points on a VOXEL_M grid instead of its surfels).
+// Results and their reading: docs/results.md "Registration basin ... NRW tile".
 #include <sys/resource.h>
 #include <tbb/global_control.h>
 
@@ -44,6 +48,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 #include "georeg/common/error.h"
@@ -72,6 +77,7 @@ struct BasinOptions {
   double tol_translation_m = 0.05, tol_rotation_deg = 0.2;
   bool yaw_mode = false, shell = false;
   bool recentre = false;  // rebuild each local map in a frame centred on it (experiment)
+  double fine_points_voxel_m = 0.0;  // > 0: finest level point-to-surfel with points on this voxel grid (experiment)
   std::vector<int> threads{1, 2};
   int check_grid_search = 10;
 };
@@ -85,6 +91,7 @@ struct BasinLocalMap {
   double kappa_local = 0.0, kappa_model = 0.0, s_W = 0.0;    // at T_a
   int a_iterations = 0;
   std::size_t surfels_finest = 0, walls_finest = 0;  // walls: |n_z| < 0.5
+  std::vector<Eigen::Vector3f> fine_points;          // --fine-points: voxel-filtered points (odom)
   std::vector<Eigen::Isometry3d> T_a_levels;                 // T_a after each level
   Eigen::Vector3d a_dt = Eigen::Vector3d::Zero(), a_dr_deg = Eigen::Vector3d::Zero();  // T_a - truth, map axes
 };
@@ -135,7 +142,8 @@ georeg::surfel::RegistrationResult basin_grid_search_registration(const georeg::
                                                                   const Eigen::Isometry3d& T_init,
                                                                   const georeg::georef::GridSearchConfig& grid,
                                                                   const std::vector<double>& cells,
-                                                                  std::vector<Eigen::Isometry3d>* level_poses = nullptr) {
+                                                                  std::vector<Eigen::Isometry3d>* level_poses = nullptr,
+                                                                  const std::vector<Eigen::Vector3f>* fine_points = nullptr) {
   georeg::surfel::RegistrationResult acc;
   if (level_poses) level_poses->clear();
   acc.T_model_scene = T_init;
@@ -148,7 +156,12 @@ georeg::surfel::RegistrationResult basin_grid_search_registration(const georeg::
     } else {
       cfg.association.plane_ratio = grid.fine_plane_ratio;
     }
-    georeg::surfel::RegistrationResult r = georeg::surfel::register_surfels(model, local, acc.T_model_scene, cfg);
+    // --fine-points (experiment, not the grid search): the finest level registers
+    // the local map's points instead of its surfels (no scene grid).
+    georeg::surfel::RegistrationResult r =
+        fine_points && li + 1 == cells.size()
+            ? georeg::surfel::register_points_to_surfels(model, *fine_points, acc.T_model_scene, cfg)
+            : georeg::surfel::register_surfels(model, local, acc.T_model_scene, cfg);
     if (r.iterations > 0) {
       r.iterations += acc.iterations;
       acc = std::move(r);
@@ -235,6 +248,7 @@ int basin_parse(int argc, char** argv, BasinOptions& o) {
     else if (k == "--tol-rotation-deg") o.tol_rotation_deg = std::stod(v);
     else if (k == "--threads") o.threads = basin_parse_ints(v);
     else if (k == "--check-grid-search") o.check_grid_search = std::stoi(v);
+    else if (k == "--fine-points") o.fine_points_voxel_m = std::stod(v);
     else if (k == "--mode") {
       if (v != "3d" && v != "yaw") {
         std::fprintf(stderr, "--mode: expected 3d or yaw, got %s\n", v.c_str());
@@ -301,7 +315,17 @@ int main(int argc, char** argv) {
       T_map_body.translation() -= model.origin;
       b.T_true = T_map_body * b.map.T_odom_body_ref.inverse();  // (recentred: the shift is in T_odom_body_ref)
       b.p_body = b.map.T_odom_body_ref.translation();
-      const auto ra = basin_grid_search_registration(model.surfels, b.map.surfels, b.T_true, grid, cells, &b.T_a_levels);
+      if (o.fine_points_voxel_m > 0.0) {
+        std::unordered_set<std::uint64_t> seen;
+        const double inv = 1.0 / o.fine_points_voxel_m;
+        for (const auto& s : b.map.scans)
+          for (const auto& p : s.points_odom) {
+            const auto key = [&](float x) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(x * inv)) & 0x1FFFFF); };
+            if (seen.insert(key(p.x()) | key(p.y()) << 21 | key(p.z()) << 42).second) b.fine_points.push_back(p);
+          }
+      }
+      const auto* fp = o.fine_points_voxel_m > 0.0 ? &b.fine_points : nullptr;
+      const auto ra = basin_grid_search_registration(model.surfels, b.map.surfels, b.T_true, grid, cells, &b.T_a_levels, fp);
       b.T_a = ra.T_model_scene;
       b.a_iterations = ra.iterations;
       basin_pose_error(b.T_a, b.T_true, b.p_body, b.a_err_t, b.a_err_r);
@@ -326,6 +350,12 @@ int main(int argc, char** argv) {
       b.map.scans.clear();  // only the surfels are registered
       b.map.ground_points_odom.clear();
       usable.push_back(std::move(b));
+    }
+    if (o.fine_points_voxel_m > 0.0) {
+      std::size_t n = 0;
+      for (const auto& b : usable) n += b.fine_points.size();
+      std::fprintf(stderr, "--fine-points %.2f m: %.0f points per local map on average\n", o.fine_points_voxel_m,
+                   usable.empty() ? 0.0 : double(n) / double(usable.size()));
     }
     if (usable.empty()) throw gr::InputError(o.data, "", "no local map with a truth pose and a shared surfel level");
     const auto cells_of = [&](const BasinLocalMap& b) {
@@ -363,7 +393,8 @@ int main(int argc, char** argv) {
         const auto cells = cells_of(b);
         std::vector<Eigen::Isometry3d> lp;
         const gr::Stopwatch sw;
-        const auto r = basin_grid_search_registration(model.surfels, b.map.surfels, T_inits[k], grid, cells, &lp);
+        const auto r = basin_grid_search_registration(model.surfels, b.map.surfels, T_inits[k], grid, cells, &lp,
+                                                      o.fine_points_voxel_m > 0.0 ? &b.fine_points : nullptr);
         t.ms.push_back(sw.milliseconds());
         if (ti == 0) {
           for (std::size_t l = 0; l < lp.size() && l < b.T_a_levels.size(); ++l) {
@@ -386,7 +417,7 @@ int main(int argc, char** argv) {
 
     // The replica equals the grid search's own registration (R = 0: one hypothesis).
     int check_fail = 0;
-    const int n_check = std::min<int>(o.check_grid_search, o.trials);
+    const int n_check = o.fine_points_voxel_m > 0.0 ? 0 : std::min<int>(o.check_grid_search, o.trials);
     for (int k = 0; k < n_check; ++k) {
       const BasinLocalMap& b = usable[trials[std::size_t(k)].map];
       gr::georef::GridSearchConfig g = grid;
