@@ -201,6 +201,25 @@ TEST(OusterMetadata, BadFieldsNameTheField) {
                               "not valid JSON");
 }
 
+TEST(OusterMetadata, BeamIntrinsicsAloneNeedNoPacketFormat) {
+  auto beams = nlohmann::json::parse(ouster_slurp(kOusterMeta));
+  beams.erase("data_format");
+  const OusterBeamIntrinsics b = parse_ouster_beam_intrinsics(beams.dump(), "b.json");
+  EXPECT_EQ(b.beam_altitude_angles_deg.size(), 128u);
+  EXPECT_DOUBLE_EQ(b.beam_altitude_angles_deg.front(), 45.75);
+  EXPECT_DOUBLE_EQ(b.lidar_origin_to_beam_origin_mm, 27.67);
+  EXPECT_EQ(b.columns, 1024);
+  EXPECT_DOUBLE_EQ(b.rate_hz, 10.0);
+  EXPECT_EQ(b.prod_line, "OS-0-128");
+  // ... and the full reader still wants it.
+  testing::expect_input_error([&] { parse_ouster_metadata(beams.dump(), "b.json"); }, "b.json", "field 'data_format'",
+                              "expected an object");
+  auto steep = beams;
+  steep["beam_altitude_angles"][3] = 95.0;
+  testing::expect_input_error([&] { parse_ouster_beam_intrinsics(steep.dump(), "b.json"); }, "b.json",
+                              "field 'beam_altitude_angles[3]'", "[-90, 90]");
+}
+
 // ---- the real capture -------------------------------------------------------------
 TEST(OusterCapture, RealPcapHasOneCompleteFrameAndImuPackets) {
   const OusterRealCapture& c = ouster_real_capture();

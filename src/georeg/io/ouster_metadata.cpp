@@ -107,7 +107,73 @@ void ouster_parse_lidar_mode(const std::string& mode, const std::string& source,
   }
 }
 
+OusterJson ouster_parse_root(const std::string& json_text, const std::string& source) {
+  OusterJson root;
+  try {
+    root = OusterJson::parse(json_text);
+  } catch (const OusterJson::parse_error& e) {
+    throw InputError(source, InputError::byte(e.byte), std::string("not valid JSON: ") + e.what());
+  }
+  if (!root.is_object()) throw InputError(source, "", "expected a JSON object at the top level");
+  return root;
+}
+
+std::string ouster_read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open the file for reading");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// The beam tables and frames of either layout (see OusterBeamIntrinsics);
+/// `beams` > 0: the tables must have that many entries (pixels_per_column).
+OusterBeamIntrinsics ouster_beam_intrinsics(const OusterJson& root, const std::string& source, std::size_t beams) {
+  const bool nested = root.contains("beam_intrinsics");
+  const OusterMetaReader r{root, source, nested};
+  OusterBeamIntrinsics b;
+  if (beams == 0) {
+    const auto& alt = r.get("beam_intrinsics", "beam_altitude_angles");
+    if (!alt.is_array() || alt.empty())
+      throw InputError(source, InputError::field("beam_altitude_angles"), "expected an array of at least one number");
+    beams = alt.size();
+  }
+  b.beam_altitude_angles_deg = r.numbers("beam_intrinsics", "beam_altitude_angles", beams);
+  b.beam_azimuth_angles_deg = r.numbers("beam_intrinsics", "beam_azimuth_angles", beams);
+  for (std::size_t i = 0; i < b.beam_altitude_angles_deg.size(); ++i)
+    if (std::abs(b.beam_altitude_angles_deg[i]) > 90.0)
+      throw InputError(source, InputError::field("beam_altitude_angles[" + std::to_string(i) + "]"),
+                       "expected an elevation within [-90, 90] degrees");
+  b.lidar_origin_to_beam_origin_mm = r.number("beam_intrinsics", "lidar_origin_to_beam_origin_mm");
+  if (b.lidar_origin_to_beam_origin_mm < 0.0)
+    throw InputError(source, InputError::field("lidar_origin_to_beam_origin_mm"), "expected a non-negative number [mm]");
+  b.lidar_to_sensor_transform = r.matrix("lidar_intrinsics", "lidar_to_sensor_transform");
+  const Eigen::Matrix3d R = b.lidar_to_sensor_transform.topLeftCorner<3, 3>();
+  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-3 || std::abs(R.determinant() - 1.0) > 1e-3)
+    throw InputError(source, InputError::field("lidar_to_sensor_transform"),
+                     "expected a row-major 4x4 rigid transform (rotation + translation in mm)");
+  if (r.has("sensor_info", "prod_line")) b.prod_line = r.string("sensor_info", "prod_line");
+  if (r.has("config_params", "lidar_mode")) {
+    b.lidar_mode = r.string("config_params", "lidar_mode");
+    ouster_parse_lidar_mode(b.lidar_mode, source, b.columns, b.rate_hz);
+  } else {
+    const OusterJson* fmt = nested ? (root.contains("lidar_data_format") ? &root["lidar_data_format"] : nullptr)
+                                   : (root.contains("data_format") ? &root["data_format"] : nullptr);
+    if (fmt && fmt->is_object() && fmt->contains("columns_per_frame") && (*fmt)["columns_per_frame"].is_number_integer())
+      b.columns = (*fmt)["columns_per_frame"].get<int>();
+  }
+  return b;
+}
+
 }  // namespace
+
+OusterBeamIntrinsics parse_ouster_beam_intrinsics(const std::string& json_text, const std::string& source) {
+  return ouster_beam_intrinsics(ouster_parse_root(json_text, source), source, 0);
+}
+
+OusterBeamIntrinsics read_ouster_beam_intrinsics(const std::string& path) {
+  return parse_ouster_beam_intrinsics(ouster_read_file(path), path);
+}
 
 const char* ouster_profile_name(OusterLidarProfile p) {
   switch (p) {
@@ -129,22 +195,14 @@ int OusterDataFormat::window_columns() const {
 }
 
 OusterMetadata parse_ouster_metadata(const std::string& json_text, const std::string& source) {
-  OusterJson root;
-  try {
-    root = OusterJson::parse(json_text);
-  } catch (const OusterJson::parse_error& e) {
-    throw InputError(source, InputError::byte(e.byte), std::string("not valid JSON: ") + e.what());
-  }
-  if (!root.is_object()) throw InputError(source, "", "expected a JSON object at the top level");
+  const OusterJson root = ouster_parse_root(json_text, source);
 
   const bool nested = root.contains("beam_intrinsics");
   const OusterMetaReader r{root, source, nested};
   // Section names of the nested layout; ignored by the legacy one.
-  const char* kBeams = "beam_intrinsics";
   const char* kFormat = "lidar_data_format";
   const char* kConfig = "config_params";
   const char* kInfo = "sensor_info";
-  const char* kLidar = "lidar_intrinsics";
   const char* kImu = "imu_intrinsics";
   const char* kFormatSec = nested ? kFormat : "data_format";
 
@@ -184,10 +242,11 @@ OusterMetadata parse_ouster_metadata(const std::string& json_text, const std::st
   if (fr.has(fsec, "udp_profile_imu")) f.udp_profile_imu = fr.string(fsec, "udp_profile_imu");
 
   const auto H = static_cast<std::size_t>(f.pixels_per_column);
-  m.beam_altitude_angles_deg = r.numbers(kBeams, "beam_altitude_angles", H);
-  m.beam_azimuth_angles_deg = r.numbers(kBeams, "beam_azimuth_angles", H);
-  m.lidar_origin_to_beam_origin_mm = r.number(kBeams, "lidar_origin_to_beam_origin_mm");
-  m.lidar_to_sensor_transform = r.matrix(kLidar, "lidar_to_sensor_transform");
+  OusterBeamIntrinsics b = ouster_beam_intrinsics(root, source, H);
+  m.beam_altitude_angles_deg = std::move(b.beam_altitude_angles_deg);
+  m.beam_azimuth_angles_deg = std::move(b.beam_azimuth_angles_deg);
+  m.lidar_origin_to_beam_origin_mm = b.lidar_origin_to_beam_origin_mm;
+  m.lidar_to_sensor_transform = b.lidar_to_sensor_transform;
   m.imu_to_sensor_transform = r.matrix(kImu, "imu_to_sensor_transform");
   m.prod_line = r.string(kInfo, "prod_line");
   m.lidar_mode = r.string(kConfig, "lidar_mode");
@@ -203,11 +262,7 @@ OusterMetadata parse_ouster_metadata(const std::string& json_text, const std::st
 }
 
 OusterMetadata read_ouster_metadata(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open the file for reading");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_ouster_metadata(ss.str(), path);
+  return parse_ouster_metadata(ouster_read_file(path), path);
 }
 
 }  // namespace georeg::io

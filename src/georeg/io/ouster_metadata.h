@@ -59,6 +59,24 @@ struct OusterMetadata {
   int udp_port_imu = 7503;
 };
 
+/// The beam model alone (what a simulator needs, or a file without the packet
+/// format): beam_altitude_angles and beam_azimuth_angles (as many as there
+/// are beams, elevations within ±90°), lidar_origin_to_beam_origin_mm (≥ 0),
+/// lidar_to_sensor_transform (rigid); lidar_mode and prod_line when present.
+/// Either layout; data_format is not required.
+struct OusterBeamIntrinsics {
+  std::vector<double> beam_altitude_angles_deg;
+  std::vector<double> beam_azimuth_angles_deg;
+  double lidar_origin_to_beam_origin_mm = 0.0;
+  Eigen::Matrix4d lidar_to_sensor_transform = Eigen::Matrix4d::Identity();  ///< translation [mm]
+  std::string prod_line;   ///< "" when absent
+  std::string lidar_mode;  ///< "" when absent
+  int columns = 0;         ///< from lidar_mode, else data_format.columns_per_frame, else 0
+  double rate_hz = 0.0;    ///< from lidar_mode, else 0
+};
+OusterBeamIntrinsics parse_ouster_beam_intrinsics(const std::string& json_text, const std::string& source);
+OusterBeamIntrinsics read_ouster_beam_intrinsics(const std::string& path);
+
 /// Parses metadata JSON text; `source` names it in errors.
 OusterMetadata parse_ouster_metadata(const std::string& json_text, const std::string& source);
 /// Reads and parses a metadata JSON file.

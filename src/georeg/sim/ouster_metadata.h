@@ -24,7 +24,7 @@ struct OusterBeams {
   int rings() const { return static_cast<int>(altitude_deg.size()); }
 };
 
-/// Reads an Ouster metadata JSON (legacy flat layout as in
+/// Reads an Ouster metadata JSON with io::read_ouster_beam_intrinsics (legacy flat layout as in
 /// OS-0-128-U1_v2.3.0_1024x10.json, or the newer nested "beam_intrinsics" /
 /// "lidar_intrinsics" / "config_params" layout). Throws InputError naming the
 /// file and the missing / malformed field.
