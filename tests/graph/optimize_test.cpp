@@ -269,6 +269,25 @@ TEST(OptimizeTest, BothModesAndTheirOutputs) {
   EXPECT_NE(text.find("\"gnss_rejected\""), std::string::npos);
 }
 
+TEST(OptimizeTest, ParallelModesGiveTheSequentialResults) {
+  const StageFlight s = stage_flight();
+  OptimizeConfig sequential;
+  sequential.parallel_modes = false;
+  const OptimizeRun a = optimize(s.base, s.refined, OptimizeConfig{});
+  const OptimizeRun b = optimize(s.base, s.refined, sequential);
+  ASSERT_TRUE(a.raw && a.refined && b.raw && b.refined);
+  ASSERT_EQ(a.raw->trajectory.size(), b.raw->trajectory.size());
+  ASSERT_EQ(a.refined->trajectory.size(), b.refined->trajectory.size());
+  double d_raw = 0.0, d_ref = 0.0;
+  for (std::size_t i = 0; i < a.raw->trajectory.size(); ++i) {
+    d_raw = std::max(d_raw, (a.raw->trajectory[i].p - b.raw->trajectory[i].p).norm());
+    d_ref = std::max(d_ref, (a.refined->trajectory[i].p - b.refined->trajectory[i].p).norm());
+  }
+  EXPECT_LT(d_raw, 1e-6);
+  EXPECT_LT(d_ref, 1e-6);
+  EXPECT_GT(position_rmse(s.f.truth, a.raw->trajectory), position_rmse(s.f.truth, a.refined->trajectory));
+}
+
 TEST(OptimizeTest, RawModeRejectsGrossOutliersAndReportsThem) {
   const StageFlight s = stage_flight(0.2);
   std::size_t outliers = 0;

@@ -239,6 +239,30 @@ TEST(BadInputTest, TimeGoingBackwardsIsAnInputError) {
   }
 }
 
+TEST(BadInputTest, UnknownSolverChoicesNameTheField) {
+  const auto f = make_flight(small_flight());
+  for (const char* field : {"solver.linear_solver", "solver.sparse_library", "solver.trust_region"}) {
+    GraphConfig c;
+    if (std::string(field) == "solver.linear_solver") c.solver.linear_solver = "qr_please";
+    if (std::string(field) == "solver.sparse_library") c.solver.sparse_library = "qr_please";
+    if (std::string(field) == "solver.trust_region") c.solver.trust_region = "qr_please";
+    try {
+      solve(f.input, c);
+      FAIL() << "expected InputError for " << field;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("qr_please"), std::string::npos) << e.what();
+    }
+  }
+  GraphConfig eigen;
+  eigen.solver.sparse_library = "eigen_sparse";
+  const GraphResult r = solve(f.input, eigen);
+  const GraphResult s = solve(f.input, GraphConfig{});
+  ASSERT_EQ(r.trajectory.size(), s.trajectory.size());
+  for (std::size_t i = 0; i < r.trajectory.size(); ++i)
+    EXPECT_NEAR((r.trajectory[i].p - s.trajectory[i].p).norm(), 0.0, 1e-4) << i;
+}
+
 TEST(BadInputTest, NonPositiveCovarianceNamesTheEntry) {
   auto f = make_flight(small_flight());
   f.input.gnss[2].covariance(1, 1) = -1.0;

@@ -141,6 +141,7 @@ struct SolverConfig {
   std::string trust_region = "levenberg_marquardt";  ///< or "dogleg"
   bool analytic_jacobians = true;  ///< d_o / d_r / e_Delta windows: closed-form spline Jacobians
                                    ///< (analytic_pair_cost.h) instead of per-window AutoDiff
+  std::string sparse_library = "suite_sparse";  ///< or "eigen_sparse" (sparse Cholesky backend)
 };
 template <class V>
 void describe(V& v, SolverConfig& c) {
@@ -156,6 +157,7 @@ void describe(V& v, SolverConfig& c) {
   v.field("analytic_jacobians", c.analytic_jacobians,
           "closed-form spline window Jacobians for d_o, d_r and e_Delta (false: AutoDiff per window; same "
           "result, slower)");
+  v.field("sparse_library", c.sparse_library, "sparse Cholesky library: suite_sparse or eigen_sparse");
 }
 
 /// The anchor's robust alignment: 2000 consensus trials instead of the

@@ -5,6 +5,7 @@
 
 #include <ctime>
 #include <filesystem>
+#include <future>
 #include <fstream>
 #include <sstream>
 
@@ -137,22 +138,30 @@ OptimizeRun optimize(const GraphInput& base, const std::vector<AbsolutePoseInput
                      "expected raw GNSS fixes or accepted refined GNSS poses inside the scans' time span [" +
                          std::to_string(base.scans.front().stamp) + ", " + std::to_string(base.scans.back().stamp) +
                          "] s, got none: the trajectory cannot be georeferenced");
-  if (config.raw_mode || refined_in_span == 0) {
-    if (run.gnss_in_span == 0) {
-      run.warnings.push_back("no raw GNSS fix inside the scans' time span: the raw-GNSS mode did not run");
-    } else {
-      GraphInput in = base;
-      in.refined.clear();
-      run.raw = solve(in, config.graph);
-    }
-  }
+  const bool solve_raw = (config.raw_mode || refined_in_span == 0) && run.gnss_in_span > 0;
+  if ((config.raw_mode || refined_in_span == 0) && run.gnss_in_span == 0)
+    run.warnings.push_back("no raw GNSS fix inside the scans' time span: the raw-GNSS mode did not run");
+  if (refined_in_span == 0)
+    run.warnings.push_back("no accepted refined GNSS pose: trajectory.tum is the raw-GNSS-only result");
+  // The two modes are independent problems: with parallel_modes each runs on
+  // half of the solver threads at the same time.
+  const bool both = solve_raw && refined_in_span > 0;
+  GraphConfig graph = config.graph;
+  if (both && config.parallel_modes) graph.solver.threads = std::max(1, config.graph.solver.threads / 2);
+  auto solve_raw_mode = [&] {
+    GraphInput in = base;
+    in.refined.clear();
+    return solve(in, graph);
+  };
+  std::future<GraphResult> raw_future;
+  if (solve_raw && both && config.parallel_modes) raw_future = std::async(std::launch::async, solve_raw_mode);
+  else if (solve_raw) run.raw = solve_raw_mode();
   if (refined_in_span > 0) {
     GraphInput in = base;
     in.refined = refined;
-    run.refined = solve(in, config.graph);
-  } else {
-    run.warnings.push_back("no accepted refined GNSS pose: trajectory.tum is the raw-GNSS-only result");
+    run.refined = solve(in, graph);
   }
+  if (raw_future.valid()) run.raw = raw_future.get();
   run.seconds = watch.seconds();
   run.cpu_seconds = cpu_now() - cpu0;
   return run;

@@ -54,6 +54,7 @@ struct OptimizeConfig {
   double refined_sigma_m = 0.05;    ///< d_a translation sigma of an accepted refined pose [m]
   double refined_sigma_rad = 0.01;  ///< d_a rotation sigma [rad]
   bool raw_mode = true;             ///< also solve with raw GNSS only (trajectory_raw_gnss.tum)
+  bool parallel_modes = true;       ///< solve the two modes at the same time, each on half the threads
 };
 template <class V>
 void describe(V& v, OptimizeConfig& c) {
@@ -66,6 +67,9 @@ void describe(V& v, OptimizeConfig& c) {
   v.field("refined_sigma_rad", c.refined_sigma_rad, "rotation sigma of an accepted refined GNSS pose [rad]")
       .range(1e-6, 10.0);
   v.field("raw_mode", c.raw_mode, "also optimise with raw GNSS only (OUT/trajectory_raw_gnss.tum)");
+  v.field("parallel_modes", c.parallel_modes,
+          "solve the raw-GNSS and the refined-GNSS mode at the same time, each with half of "
+          "graph.solver.threads (same results; per-mode CPU figures then include both)");
 }
 
 /// Accepted rows of refined_gnss.csv as d_a inputs in the map frame (world - origin).

@@ -361,6 +361,13 @@ ceres::Solver::Options solver_options(const SolverConfig& c) {
   else
     throw InputError("graph config", InputError::field("solver.linear_solver"),
                      "expected sparse_normal_cholesky, sparse_schur or dense_qr, got '" + c.linear_solver + "'");
+  if (c.sparse_library == "suite_sparse")
+    o.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  else if (c.sparse_library == "eigen_sparse")
+    o.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+  else
+    throw InputError("graph config", InputError::field("solver.sparse_library"),
+                     "expected suite_sparse or eigen_sparse, got '" + c.sparse_library + "'");
   return o;
 }
 

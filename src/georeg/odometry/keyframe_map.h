@@ -21,14 +21,16 @@
 namespace georeg::odometry {
 
 struct KeyframeConfig {
-  /// Default levels of the keyframe map: 2 / 1 / 0.5 m (the IMU prediction is
-  /// good to centimetres, so the model's coarse 4 m level is not needed), and
+  /// Default levels of the keyframe map: 2 / 1 m (the IMU prediction is good to
+  /// centimetres, so the model's coarse 4 m level is not needed; a 0.5 m level
+  /// against 0.75 m registration voxels cost 1.7× the time per scan and did not
+  /// lower the drift on campus: RPE 0.024 % without it, 0.031 % with it), and
   /// 10 points per surfel (MARS; surfels of 6 points, often one or two ring
   /// segments, have unreliable shapes and bias the registration by cm per
   /// keyframe). (A constructor, not a default member initialiser calling a
   /// factory: that makes GCC 12 -O3 warn "maybe-uninitialized".)
   KeyframeConfig() {
-    map.cell_sizes_m = {2.0, 1.0, 0.5};
+    map.cell_sizes_m = {2.0, 1.0};
     map.min_points = 10;
   }
   double min_translation_m = 1.0;   ///< new keyframe after moving this far since the last one [m]
