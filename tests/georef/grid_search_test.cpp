@@ -51,6 +51,21 @@ void build(const Scene& s, Fixture& f, const Eigen::Vector3d& init_error) {
 
 }  // namespace
 
+TEST(GridOffsets, OffsetToIsTheInverseOfApplyOffset) {
+  Eigen::Isometry3d T_init = Eigen::Isometry3d::Identity();
+  T_init.linear() = georef::rot_z(0.7);
+  T_init.translation() = Vector3d(10.0, -4.0, 2.0);
+  Eigen::Isometry3d T_target = Eigen::Isometry3d::Identity();
+  T_target.linear() = georef::rot_z(0.7 - 0.2);
+  T_target.translation() = Vector3d(-3.0, 12.0, 2.0);
+  const Vector3d c(5.0, 1.0, 3.0);
+  const Vector3d off = georef::offset_to(T_init, c, T_target);
+  EXPECT_NEAR(off.z(), -0.2, 1e-12);
+  const Eigen::Isometry3d back = georef::apply_offset(T_init, c, off);
+  EXPECT_LT((back.translation() - T_target.translation()).norm(), 1e-9);
+  EXPECT_LT((back.linear() - T_target.linear()).norm(), 1e-12);
+}
+
 TEST(GridOffsets, SquareGridInsideRadius) {
   georef::GridSearchConfig c;
   c.radius_m = 8.0;

@@ -133,6 +133,44 @@ TEST(Refine, RecoversGnssOffsetAndHeightAndAccepts) {
   EXPECT_TRUE(back[0].accepted);
 }
 
+TEST(Refine, TrackedPoseFindsTheMapWhereGnssIsBeyondTheRadius) {
+  // GNSS 20 m off (beyond R = 8 m): the grid alone does not reach the truth;
+  // the pose tracked from an earlier accepted local map (here: the true
+  // T_map_odom shifted by 5 cm, as the odometry would carry it) does.
+  Flight f = flight();
+  for (auto& fix : f.inputs.fixes) fix.p = f.T_map_body_ref.translation() + Vector3d(20.0, -3.0, 3.0);
+  georef::RefineConfig cfg;
+  const auto alone = georef::refine_local_map(f.W, f.inputs, cfg, false);
+  EXPECT_FALSE(alone.position_tracked);
+  EXPECT_FALSE(alone.row.accepted && (alone.row.p_world - truth_world(f)).norm() < 0.5) << alone.row.reason;
+  Eigen::Isometry3d T_track = f.T_map_odom;
+  T_track.translation() += Vector3d(0.05, -0.03, 0.0);
+  f.inputs.tracked_map_odom = std::pair{f.W.t_ref - 30.0, T_track};
+  const auto tracked = georef::refine_local_map(f.W, f.inputs, cfg, false);
+  EXPECT_TRUE(tracked.position_tracked);
+  EXPECT_EQ(tracked.row.n_hypotheses, 50);  // the grid's 49 + the tracked one
+  ASSERT_TRUE(tracked.row.accepted) << tracked.row.reason;
+  EXPECT_LT((tracked.row.p_world - truth_world(f)).norm(), 0.25);
+  EXPECT_FALSE(tracked.accepted_by_track);  // s_W > gamma on its own
+  // Above gamma only through the track: accepted when the best pose agrees
+  // with the tracked one, not when the track points elsewhere.
+  georef::RefineConfig strict = cfg;
+  strict.acceptance.gamma = 0.999;
+  strict.tracked_gamma = 0.5;
+  const auto by_track = georef::refine_local_map(f.W, f.inputs, strict, false);
+  EXPECT_TRUE(by_track.row.accepted && by_track.accepted_by_track) << by_track.row.reason;
+  strict.tracked_agreement_m = 0.0;
+  const auto disagree = georef::refine_local_map(f.W, f.inputs, strict, false);
+  EXPECT_FALSE(disagree.row.accepted);
+  EXPECT_NE(disagree.row.reason.find("implausible"), std::string::npos) << disagree.row.reason;
+  // Too old (tracked_max_age_s) or switched off: not used.
+  f.inputs.tracked_map_odom = std::pair{f.W.t_ref - cfg.tracked_max_age_s - 1.0, T_track};
+  EXPECT_FALSE(georef::refine_local_map(f.W, f.inputs, cfg, false).position_tracked);
+  f.inputs.tracked_map_odom = std::pair{f.W.t_ref - 30.0, T_track};
+  cfg.track_position = false;
+  EXPECT_FALSE(georef::refine_local_map(f.W, f.inputs, cfg, false).position_tracked);
+}
+
 TEST(Refine, GnssHeightWhenConfigured) {
   const Flight& f = flight();
   georef::RefineConfig cfg;

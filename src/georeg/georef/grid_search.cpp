@@ -8,6 +8,7 @@
 #include <string>
 
 #include "georeg/common/log.h"
+#include "georeg/georef/initial_pose.h"
 #include "georeg/surfel/result.h"
 
 namespace georeg::georef {
@@ -104,6 +105,16 @@ Eigen::Isometry3d apply_offset(const Eigen::Isometry3d& T_init, const Eigen::Vec
   return D * T_init;
 }
 
+Eigen::Vector3d offset_to(const Eigen::Isometry3d& T_init, const Eigen::Vector3d& center_local,
+                          const Eigen::Isometry3d& T_target) {
+  // D = T_target · T_init⁻¹ = rotation about z by dyaw about c_map plus (dx, dy).
+  const Eigen::Isometry3d D = T_target * T_init.inverse();
+  const double dyaw = std::atan2(D.linear()(1, 0), D.linear()(0, 0));
+  const Eigen::Vector3d c_map = T_init * center_local;
+  const Eigen::Vector3d t = D.translation() - (c_map - rot_z(dyaw) * c_map);
+  return {t.x(), t.y(), dyaw};
+}
+
 RefinementResult refine_local_map(const surfel::SurfelMap& model_surfels, const model::HeightMap& height_map,
                                   const LocalMapInput& local, const GridSearchConfig& grid,
                                   const PlausibilityConfig& plaus, const AcceptanceConfig& acc) {
@@ -119,15 +130,33 @@ RefinementResult refine_local_map(const surfel::SurfelMap& model_surfels, const 
     return out;
   }
   const auto offsets = grid_offsets(grid, local.search_yaw);
-  out.n_hypotheses = offsets.size();
+  out.n_hypotheses = offsets.size() + local.extra_initial_poses.size();
   // Coarse to fine over the hypotheses: level by level for all hypotheses
   // together, merging those that agree after each coarse level.
   const std::vector<double> cells = grid_search_shared_cells(model_surfels, *local.surfels, grid.registration);
-  std::vector<Hypothesis> unique(offsets.size());
-  for (std::size_t i = 0; i < offsets.size(); ++i) {
+  std::vector<Hypothesis> unique(out.n_hypotheses);
+  // At most this many ground points set a hypothesis' height (a stride through them).
+  constexpr std::size_t kMaxHeightPoints = 2000;
+  tbb::parallel_for(std::size_t(0), offsets.size(), [&](std::size_t i) {
     unique[i].offset = offsets[i];
     unique[i].T_init = apply_offset(local.T_map_local_init, local.center_local, offsets[i]);
+    if (local.ground_points_local && !local.ground_points_local->empty()) {
+      const auto& g = *local.ground_points_local;
+      const std::size_t stride = std::max<std::size_t>(1, g.size() / kMaxHeightPoints);
+      std::vector<Eigen::Vector3d> placed;
+      placed.reserve(g.size() / stride + 1);
+      for (std::size_t k = 0; k < g.size(); k += stride) placed.push_back(unique[i].T_init * g[k].cast<double>());
+      if (const auto dz = ground_height_offset(height_map, placed, std::min<int>(local.min_ground_points,
+                                                                                 static_cast<int>(placed.size()))))
+        unique[i].T_init.translation().z() += *dz;
+    }
     unique[i].registration.T_model_scene = unique[i].T_init;
+  });
+  for (std::size_t j = 0; j < local.extra_initial_poses.size(); ++j) {
+    Hypothesis& h = unique[offsets.size() + j];
+    h.T_init = local.extra_initial_poses[j];
+    h.offset = offset_to(local.T_map_local_init, local.center_local, h.T_init);
+    h.registration.T_model_scene = h.T_init;
   }
   for (std::size_t li = 0; li < cells.size(); ++li) {
     const bool finest = li + 1 == cells.size();

@@ -127,6 +127,17 @@ struct LocalMapInput {
   Eigen::Isometry3d T_map_local_init = Eigen::Isometry3d::Identity();  ///< initial pose ([P] III-C)
   Eigen::Vector3d center_local = Eigen::Vector3d::Zero();  ///< yaw hypotheses rotate about this point
   bool search_yaw = false;  ///< resolved yaw search (no magnetometer)
+  /// Initial poses beyond the grid, e.g. the pose tracked from the last
+  /// accepted local map (RefineConfig::track_position); taken as they are.
+  std::vector<Eigen::Isometry3d> extra_initial_poses;
+  /// Ground points of W (local frame) and the least number of them on the
+  /// height map: when given, every grid hypothesis gets its own initial height
+  /// from the ground points placed at its horizontal offset on the model's
+  /// height map ([P] III-C "initialize the height from the model's height
+  /// map", per hypothesis: a GNSS error of many metres puts the ground points
+  /// on roofs at the GNSS position, not at the right one).
+  const std::vector<Eigen::Vector3f>* ground_points_local = nullptr;
+  int min_ground_points = 50;
   /// height_map_blocks() of the height map, to share it across local maps
   /// (null: refine_local_map builds it).
   const HeightMapBlocks* height_blocks = nullptr;
@@ -158,6 +169,11 @@ struct RefinementResult {
   std::vector<std::size_t> n_per_level; ///< hypotheses registered on each level (coarse → fine)
   std::vector<Hypothesis> hypotheses;   ///< unique hypotheses, best first
 };
+
+/// The offset (dx, dy, dyaw) that apply_offset turns T_init into T_target
+/// (horizontal and yaw part; both frames gravity aligned, z is left to T_init).
+Eigen::Vector3d offset_to(const Eigen::Isometry3d& T_init, const Eigen::Vector3d& center_local,
+                          const Eigen::Isometry3d& T_target);
 
 /// The offsets of the grid: (dx, dy, dyaw) with dx² + dy² ≤ R², dyaw only with yaw search.
 std::vector<Eigen::Vector3d> grid_offsets(const GridSearchConfig& config, bool search_yaw);

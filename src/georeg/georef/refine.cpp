@@ -114,6 +114,15 @@ LocalMapRefinement refine_local_map(const odometry::LocalMap& W, const RefineInp
   local.T_map_local_init = T_map_odom;
   local.center_local = W.center_odom;
   local.search_yaw = search_yaw && grid.yaw_range_deg > 0.0;
+  if (out.height_from_model) {
+    local.ground_points_local = &W.ground_points_odom;
+    local.min_ground_points = cfg.initial_pose.min_ground_points;
+  }
+  if (cfg.track_position && in.tracked_map_odom && t_ref >= in.tracked_map_odom->first &&
+      t_ref - in.tracked_map_odom->first <= cfg.tracked_max_age_s) {
+    local.extra_initial_poses.push_back(in.tracked_map_odom->second);
+    out.position_tracked = true;
+  }
   std::size_t n_points = 0, n_on_model = 0;
   for (const auto& s : W.scans) {
     ScanRays rays;
@@ -141,6 +150,16 @@ LocalMapRefinement refine_local_map(const odometry::LocalMap& W, const RefineInp
 
   RefinementResult r =
       refine_local_map(*in.model_surfels, *in.height_map, local, grid, cfg.plausibility, cfg.acceptance);
+  if (!r.accepted && out.position_tracked && !r.hypotheses.empty() && r.kappa_local < cfg.acceptance.tau &&
+      r.kappa_model < cfg.acceptance.tau && r.score > cfg.tracked_gamma) {
+    const Eigen::Isometry3d& T_track = in.tracked_map_odom->second;
+    const double d = (r.T_ref * W.center_odom - T_track * W.center_odom).norm();
+    if (d <= cfg.tracked_agreement_m) {
+      r.accepted = true;
+      r.reason.clear();
+      out.accepted_by_track = true;
+    }
+  }
   out.searched = true;
   out.n_unique = r.n_unique;
   out.T_map_odom = r.T_ref;

@@ -55,6 +55,20 @@ struct RefineConfig {
   bool track_yaw = true;
   double tracked_yaw_range_deg = 0.0;  ///< 0 = no yaw offsets once tracked (the registration refines yaw)
   double tracked_yaw_step_deg = 5.0;
+  /// Beyond [P]: once a local map is accepted, later ones get one more
+  /// hypothesis, their pose through the odometry from that map's refined
+  /// T_map_odom (drift ~0.03 % of the path, i.e. centimetres), besides the
+  /// GNSS grid; s_W and κ decide as for every hypothesis. Where multipath
+  /// exceeds the grid radius R (street canyons) it is the only start near the truth.
+  bool track_position = true;
+  double tracked_max_age_s = 60.0;  ///< use the tracked pose only this long after its local map [s]
+  /// A best pose that agrees with the tracked one within tracked_agreement_m
+  /// (at the local map's centre) needs only s_W > tracked_gamma (and both κ <
+  /// τ): two independent registrations joined by the odometry say the same.
+  /// Canyon flight: correct poses score s_W 0.75–0.82 there (facades off the
+  /// model), wrong ones up to 0.73 but metres from the track.
+  double tracked_gamma = 0.7;
+  double tracked_agreement_m = 0.5;
 };
 template <class V>
 void describe(V& v, RefineConfig& c) {
@@ -72,6 +86,16 @@ void describe(V& v, RefineConfig& c) {
   v.field("tracked_yaw_range_deg", c.tracked_yaw_range_deg,
           "yaw offsets in [-range, range) around the tracked yaw [deg] (0 = none)").range(0.0, 180.0);
   v.field("tracked_yaw_step_deg", c.tracked_yaw_step_deg, "step of the tracked yaw offsets [deg]").range(0.1, 360.0);
+  v.field("track_position", c.track_position,
+          "after an accepted local map, add the pose predicted from it through the odometry as one more "
+          "hypothesis of later local maps (beyond [P]; helps where GNSS is off by more than R)");
+  v.field("tracked_max_age_s", c.tracked_max_age_s,
+          "use that prediction only while the accepted local map is at most this old [s]").range(0.0, 1e6);
+  v.field("tracked_gamma", c.tracked_gamma,
+          "plausibility threshold for a best pose that agrees with the tracked pose (beyond [P])").range(0.0, 1.0);
+  v.field("tracked_agreement_m", c.tracked_agreement_m,
+          "agreement with the tracked pose at the local map's centre for tracked_gamma to apply [m]")
+      .range(0.0, 1e3);
   v.field("min_points_in_model", c.min_points_in_model,
           "at its initial pose at least this fraction of the local map's points must lie on filled "
           "cells of the model height map; else rejected as outside the model's extent")
@@ -111,6 +135,9 @@ struct RefineInputs {
   /// Yaw of T_map_odom of the last accepted local map (RefineConfig::track_yaw;
   /// the caller updates it from LocalMapRefinement::T_map_odom). Used only when yaw is searched.
   std::optional<double> tracked_yaw_map_odom;
+  /// T_map_odom of the last accepted local map and its t_ref
+  /// (RefineConfig::track_position; the caller updates it like tracked_yaw_map_odom).
+  std::optional<std::pair<double, Eigen::Isometry3d>> tracked_map_odom;
 };
 
 /// One hypothesis for plotting (--debug-hypotheses).
@@ -131,6 +158,8 @@ struct LocalMapRefinement {
   Eigen::Isometry3d T_map_body_init = Eigen::Isometry3d::Identity();  ///< initial pose (valid when searched)
   Eigen::Isometry3d T_map_odom = Eigen::Isometry3d::Identity();       ///< refined odom -> map (valid when searched)
   bool yaw_tracked = false;                   ///< started from RefineInputs::tracked_yaw_map_odom
+  bool position_tracked = false;              ///< had the tracked hypothesis (RefineInputs::tracked_map_odom)
+  bool accepted_by_track = false;             ///< accepted with tracked_gamma (agrees with the tracked pose)
   bool searched = false;                      ///< the grid search ran
   std::size_t n_unique = 0;                   ///< distinct converged hypotheses
   bool height_from_model = false;             ///< initial height from the ground points on the height map

@@ -95,6 +95,7 @@ RefineRunSummary run_refine(const io::Dataset& ds, const model::BuiltModel& mode
     if (r.row.accepted) {
       ++sum.accepted;
       in.tracked_yaw_map_odom = yaw_of(r.T_map_odom.linear());  // RefineConfig::track_yaw
+      in.tracked_map_odom = std::pair{r.row.t, r.T_map_odom};    // RefineConfig::track_position
     }
     if (r.row.n_hypotheses > 0) ms.push_back(r.row.search_ms);
     sum.rows.push_back(std::move(r.row));

@@ -60,6 +60,7 @@ OnlineResult run_online(const io::Dataset& ds, const model::BuiltModel& model, c
         ++res.accepted;
         refined_anchor = r.T_map_odom;
         inputs.tracked_yaw_map_odom = georef::yaw_of(r.T_map_odom.linear());  // RefineConfig::track_yaw
+        inputs.tracked_map_odom = std::pair{r.row.t, r.T_map_odom};           // RefineConfig::track_position
       }
       pending.pop_front();
     }
