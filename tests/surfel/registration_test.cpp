@@ -97,6 +97,29 @@ TEST(Registration, HardAssociationRecoversKnownOffset) {
   expect_recovered(r, T_true, 0.01, 0.05);
 }
 
+TEST(Registration, SceneSubsampleRecoversKnownOffsetWithTheFullInformation) {
+  const auto T_true = make_pose({-0.5, 0.1, -0.1}, -0.5, 0.5, -3.0);
+  const Fixture f = make_fixture(city_block(), T_true);
+  RegistrationConfig cfg;
+  cfg.association.type = AssociationType::kHard;
+  const auto full = register_surfels(f.model, f.scene, Eigen::Isometry3d::Identity(), cfg);
+  std::size_t finest = 0;
+  for (std::size_t l = 0; l < f.scene.num_levels(); ++l) finest = std::max(finest, f.scene.surfels(l).size());
+  cfg.max_scene_surfels = static_cast<int>(finest / 4);
+  ASSERT_GT(cfg.max_scene_surfels, 20);
+  const auto sub = register_surfels(f.model, f.scene, Eigen::Isometry3d::Identity(), cfg);
+  expect_recovered(sub, T_true, 0.01, 0.05);
+  bool subsampled = false;
+  for (const auto& l : sub.levels) {
+    EXPECT_LE(l.scene_surfels, finest);
+    subsampled |= l.scene_surfels == static_cast<std::size_t>(cfg.max_scene_surfels);
+  }
+  EXPECT_TRUE(subsampled);
+  // The information comes from every scene surfel: as large as the full registration's.
+  const double ratio = sub.information.trace() / full.information.trace();
+  EXPECT_GT(ratio, 0.9);
+  EXPECT_LT(ratio, 1.1);
+}
 
 TEST(Registration, PointsToSurfelsRecoversKnownOffset) {
   const auto T_true = make_pose({0.3, 0.3, -0.2}, 0.5, 1.0, 2.0);

@@ -44,9 +44,13 @@ inline surfel::LevenbergMarquardtConfig grid_search_default_coarse_lm() {
 /// Registration of one hypothesis: hard association with the 2×2×2 nearest
 /// model cells. Measured on the campus and canyon flights (26 + 23 local maps):
 /// the same accepted maps, the same 0 false accepts, RMSE within 0.01 m of
-/// MARS' soft association over 27 cells, at 1/3.7 of the search time.
+/// MARS' soft association over 27 cells, at 1/3.7 of the search time. At most
+/// 1000 scene surfels per level (of ~8 600 at 1 m on campus): one registration
+/// 38 → 10 ms, the same basin (83 % of 60 trials) and the same canyon
+/// acceptance (20 of 23, 0 false accepts).
 inline surfel::RegistrationConfig grid_search_default_registration() {
   surfel::RegistrationConfig c;
+  c.max_scene_surfels = 1000;
   c.association.type = surfel::AssociationType::kHard;
   c.association.neighbourhood = surfel::Neighbourhood::kCells8;
   return c;

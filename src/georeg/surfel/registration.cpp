@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "georeg/surfel/association.h"
 #include "georeg/surfel/reduction.h"
 
 
@@ -52,8 +53,17 @@ RegistrationResult run(const SurfelMap& model, const std::vector<LevelPair>& pai
   const auto min_assoc = static_cast<std::size_t>(std::max(cfg.min_associations, 1));
   LevelOptimization finest;  // of the finest level that was not skipped
   std::size_t finest_pair = 0;
+  std::vector<Surfel> strided;  // RegistrationConfig::max_scene_surfels
   for (std::size_t i = 0; i < pairs.size(); ++i) {
-    const auto& scene = scene_of(pairs[i].scene);
+    const std::vector<Surfel>& all = scene_of(pairs[i].scene);
+    const auto max_n = static_cast<std::size_t>(cfg.max_scene_surfels);
+    const bool subsample = max_n > 0 && all.size() > max_n;
+    if (subsample) {
+      strided.clear();
+      const double stride = double(all.size()) / double(max_n);
+      for (std::size_t k = 0; k < max_n; ++k) strided.push_back(all[static_cast<std::size_t>(double(k) * stride)]);
+    }
+    const auto& scene = subsample ? strided : all;
     LevelOptimization lo = optimize_level(scene, model, pairs[i].model, res.T_model_scene,
                                                 cfg.association, cfg.kernel, cfg.lm, min_assoc);
     LevelResult lr;
@@ -77,6 +87,13 @@ RegistrationResult run(const SurfelMap& model, const std::vector<LevelPair>& pai
   }
   if (finest.iterations > 0) {
     const LevelPair& p = pairs[finest_pair];
+    const auto max_n = static_cast<std::size_t>(cfg.max_scene_surfels);
+    if (max_n > 0 && scene_of(p.scene).size() > max_n) {
+      // Registered on a subsample: the information from every scene surfel at the optimum.
+      finest.final_associations = associate(scene_of(p.scene), model, p.model, finest.T_model_scene, cfg.association);
+      finest.H = linearize(scene_of(p.scene), model.surfels(p.model), finest.final_associations, finest.T_model_scene,
+                           cfg.kernel).H;
+    }
     res.information =
         cfg.geometric_information
             ? geometric_information(scene_of(p.scene), model.surfels(p.model),

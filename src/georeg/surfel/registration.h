@@ -29,6 +29,10 @@ struct RegistrationConfig {
   std::vector<double> cell_sizes_m;
   /// A level with fewer associations is skipped (does not move T).
   int min_associations = 20;
+  /// Register at most this many scene surfels per level (an even stride
+  /// through them; 0 = all). The information matrix is still computed from
+  /// every scene surfel at the final pose.
+  int max_scene_surfels = 0;
   /// register_points_to_surfels: isotropic point covariance σ² I [m].
   double point_sigma_m = 0.02;
   /// Information matrix: geometric (default; surfel normals only, see
@@ -49,6 +53,9 @@ void describe(V& v, RegistrationConfig& c) {
           "levels (cell sizes [m]) to register on, coarse to fine; empty = all shared levels");
   v.field("min_associations", c.min_associations,
           "levels with fewer scene-model pairs are skipped").range(1, 1000000000);
+  v.field("max_scene_surfels", c.max_scene_surfels,
+          "register at most this many scene surfels per level (even stride; 0 = all); the information "
+          "matrix uses all of them").range(0, 1000000000);
   v.field("point_sigma_m", c.point_sigma_m,
           "point-to-surfel registration: isotropic point noise sigma [m]").range(1e-6, 10.0);
   v.field("geometric_information", c.geometric_information,
