@@ -254,9 +254,9 @@ TEST(BadInputTest, UnknownSolverChoicesNameTheField) {
       EXPECT_NE(std::string(e.what()).find("qr_please"), std::string::npos) << e.what();
     }
   }
-  GraphConfig eigen;
-  eigen.solver.sparse_library = "eigen_sparse";
-  const GraphResult r = solve(f.input, eigen);
+  GraphConfig cholmod;
+  cholmod.solver.sparse_library = "suite_sparse";
+  const GraphResult r = solve(f.input, cholmod);
   const GraphResult s = solve(f.input, GraphConfig{});
   ASSERT_EQ(r.trajectory.size(), s.trajectory.size());
   for (std::size_t i = 0; i < r.trajectory.size(); ++i)

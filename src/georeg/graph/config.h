@@ -141,7 +141,10 @@ struct SolverConfig {
   std::string trust_region = "levenberg_marquardt";  ///< or "dogleg"
   bool analytic_jacobians = true;  ///< d_o / d_r / e_Delta windows: closed-form spline Jacobians
                                    ///< (analytic_pair_cost.h) instead of per-window AutoDiff
-  std::string sparse_library = "suite_sparse";  ///< or "eigen_sparse" (sparse Cholesky backend)
+  /// Sparse Cholesky backend: "eigen_sparse" (default) or "suite_sparse" (CHOLMOD). Campus
+  /// (11 647 parameters), 4 alternating runs at load ≈ 5: Ceres' linear solver 0.25–0.33 s with
+  /// Eigen vs 0.54–0.67 s with CHOLMOD (raw mode, 5 iterations), identical poses.
+  std::string sparse_library = "eigen_sparse";
 };
 template <class V>
 void describe(V& v, SolverConfig& c) {
