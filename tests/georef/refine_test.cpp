@@ -171,6 +171,25 @@ TEST(Refine, TrackedPoseFindsTheMapWhereGnssIsBeyondTheRadius) {
   EXPECT_FALSE(georef::refine_local_map(f.W, f.inputs, cfg, false).position_tracked);
 }
 
+TEST(Refine, GrossGnssOutlierSearchesAroundTheTrackedPose) {
+  // GNSS 500 m off puts the local map outside the model: rejected as such
+  // without a track, searched around the tracked pose with one.
+  Flight f = flight();
+  for (auto& fix : f.inputs.fixes) fix.p = f.T_map_body_ref.translation() + Vector3d(500.0, 200.0, 3.0);
+  georef::RefineConfig cfg;
+  const auto alone = georef::refine_local_map(f.W, f.inputs, cfg, false);
+  EXPECT_FALSE(alone.row.accepted);
+  EXPECT_NE(alone.row.reason.find("outside the model"), std::string::npos) << alone.row.reason;
+  Eigen::Isometry3d T_track = f.T_map_odom;
+  T_track.translation() += Vector3d(0.05, -0.03, 0.0);
+  f.inputs.tracked_map_odom = std::pair{f.W.t_ref - 10.0, T_track};
+  const auto tracked = georef::refine_local_map(f.W, f.inputs, cfg, false);
+  EXPECT_TRUE(tracked.initial_from_track);
+  ASSERT_TRUE(tracked.row.accepted) << tracked.row.reason;
+  EXPECT_LT((tracked.row.p_world - truth_world(f)).norm(), 0.25);
+  EXPECT_EQ(tracked.row.n_hypotheses, 49);  // the grid around the tracked pose
+}
+
 TEST(Refine, GnssHeightWhenConfigured) {
   const Flight& f = flight();
   georef::RefineConfig cfg;

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "georeg/common/log.h"
 #include "georeg/georef/slippage.h"
 #include "georeg/io/csv.h"
 
@@ -123,23 +124,43 @@ LocalMapRefinement refine_local_map(const odometry::LocalMap& W, const RefineInp
     local.extra_initial_poses.push_back(in.tracked_map_odom->second);
     out.position_tracked = true;
   }
-  std::size_t n_points = 0, n_on_model = 0;
+  std::size_t n_points = 0;
   for (const auto& s : W.scans) {
     ScanRays rays;
     rays.origin = s.origin_odom;
     rays.points = scoring_points(s.points_odom, cfg.plausibility);
-    for (const auto& p : rays.points) {
-      const Eigen::Vector3d q = T_map_odom * p.cast<double>();
-      ++n_points;
-      n_on_model += std::isnan(in.height_map->height_at(q.x(), q.y())) ? 0 : 1;
-    }
+    n_points += rays.points.size();
     local.scans.push_back(std::move(rays));
   }
   if (n_points == 0) {
     out.row = rejected_row(t_ref, "empty filtered local map (no scan points)");
     return out;
   }
-  const double inside = double(n_on_model) / double(n_points);
+  auto fraction_on_model = [&](const Eigen::Isometry3d& T) {
+    std::size_t on = 0;
+    for (const auto& rays : local.scans)
+      for (const auto& p : rays.points) {
+        const Eigen::Vector3d q = T * p.cast<double>();
+        on += std::isnan(in.height_map->height_at(q.x(), q.y())) ? 0 : 1;
+      }
+    return double(on) / double(n_points);
+  };
+  double inside = fraction_on_model(T_map_odom);
+  if (inside < cfg.min_points_in_model && out.position_tracked) {
+    // GNSS far off (a gross outlier): search around the tracked pose instead.
+    const Eigen::Isometry3d& T_track = in.tracked_map_odom->second;
+    const double inside_track = fraction_on_model(T_track);
+    if (inside_track >= cfg.min_points_in_model) {
+      spdlog::debug("local map {}: {:.0f} % on the model at the GNSS pose, {:.0f} % at the tracked pose: "
+                    "searching around the tracked pose", W.id, 100.0 * inside, 100.0 * inside_track);
+      inside = inside_track;
+      local.T_map_local_init = T_track;
+      local.extra_initial_poses.clear();   // the grid is centred on it now
+      local.ground_points_local = nullptr;  // keep the tracked height
+      out.T_map_body_init = T_track * W.T_odom_body_ref;
+      out.initial_from_track = true;
+    }
+  }
   if (inside < cfg.min_points_in_model) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "local map outside the model's extent (%.0f %% of its points on the model, need %.0f %%)",
