@@ -51,8 +51,7 @@ inline surfel::LevenbergMarquardtConfig grid_search_default_coarse_lm() {
 inline surfel::RegistrationConfig grid_search_default_registration() {
   surfel::RegistrationConfig c;
   c.max_scene_surfels = 1000;
-  c.association.type = surfel::AssociationType::kHard;
-  c.association.neighbourhood = surfel::Neighbourhood::kCells8;
+  c.association = surfel::hard_nearest_cells();
   return c;
 }
 

@@ -53,8 +53,7 @@ namespace georeg::odometry {
 inline surfel::RegistrationConfig default_odometry_registration() {
   surfel::RegistrationConfig c;
   c.min_associations = 50;
-  c.association.type = surfel::AssociationType::kHard;
-  c.association.neighbourhood = surfel::Neighbourhood::kCells8;
+  c.association = surfel::hard_nearest_cells();
   return c;
 }
 

@@ -39,6 +39,16 @@ struct AssociationConfig {
   double plane_ratio = 0.0;
 };
 
+/// Hard association with the most likely of the 2×2×2 nearest model cells:
+/// the fast choice when the start is already inside the basin (odometry,
+/// grid-search hypotheses), see their defaults.
+inline AssociationConfig hard_nearest_cells() {
+  AssociationConfig c;
+  c.type = AssociationType::kHard;
+  c.neighbourhood = Neighbourhood::kCells8;
+  return c;
+}
+
 template <class V>
 void describe(V& v, AssociationConfig& c) {
   v.field("type", c.type,
