@@ -71,10 +71,10 @@ endfunction()
 # georeg_bench(NAME SOURCES ... DEPS ...): one Google Benchmark executable bench_<NAME>.
 function(georeg_bench NAME)
   cmake_parse_arguments(B "" "" "SOURCES;DEPS" ${ARGN})
-  add_executable(bench_${NAME} ${B_SOURCES})
+  add_executable(bench_${NAME} ${B_SOURCES} ${PROJECT_SOURCE_DIR}/bench/process_setup.cpp)
   target_compile_options(bench_${NAME} PRIVATE ${GEOREG_WARNINGS})
   target_compile_definitions(bench_${NAME} PRIVATE GEOREG_SHARED_DATA_DIR="${GEOREG_SHARED_DATA_DIR}")
-  target_link_libraries(bench_${NAME} PRIVATE ${B_DEPS} benchmark::benchmark)
+  target_link_libraries(bench_${NAME} PRIVATE ${B_DEPS} georeg::common benchmark::benchmark)
 endfunction()
 
 # georeg_fuzz(NAME SOURCES ... DEPS ...): one libFuzzer executable fuzz_<NAME> (clang only).

@@ -3,6 +3,6 @@
 # truth; reads whole flights, see BENCHMARKS.md for the commands).
 georeg_bench(georef SOURCES georef_bench.cpp DEPS georeg::georef)
 target_include_directories(bench_georef PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-add_executable(georeg_refine_eval refine_eval.cpp)
+add_executable(georeg_refine_eval refine_eval.cpp ${PROJECT_SOURCE_DIR}/bench/process_setup.cpp)
 target_compile_options(georeg_refine_eval PRIVATE ${GEOREG_WARNINGS})
 target_link_libraries(georeg_refine_eval PRIVATE georeg::georef georeg::io georeg::odometry georeg::model)

@@ -5,9 +5,14 @@
 // a refined pose every 10 s, a relative constraint every 10 s; knots every 0.1 s.
 // Counters: rss_peak_MB (process peak, so run one length per invocation with
 // --benchmark_filter), rmse_m against the truth, ceres_iters, scans.
+// GEOREG_LOG=debug prints the time of each solver pass (trace: every iteration and
+// Ceres' report); GEOREG_SPARSE=suite_sparse|eigen_sparse picks the sparse library.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
+#include <cstdlib>
+
+#include "georeg/common/log.h"
 #include "georeg/graph/pose_graph.h"
 #include "graph/synthetic_flight.h"
 
@@ -22,6 +27,7 @@ double peak_rss_mb() {
 }
 
 void BM_GraphSolve(benchmark::State& state) {
+  if (const char* level = std::getenv("GEOREG_LOG")) georeg::set_log_level(level);
   testing::FlightOptions o;
   o.duration_s = static_cast<double>(state.range(0));
   o.gnss_rate_hz = 5.0;
@@ -30,6 +36,7 @@ void BM_GraphSolve(benchmark::State& state) {
   const testing::Flight f = testing::make_flight(o);
   GraphConfig c;
   c.solver.threads = 2;
+  if (const char* lib = std::getenv("GEOREG_SPARSE")) c.solver.sparse_library = lib;
   GraphResult r;
   for (auto _ : state) {
     r = solve(f.input, c);

@@ -425,11 +425,24 @@ GraphResult solve(const GraphInput& input, const GraphConfig& config, std::span<
                            "initial yaw");
 
   GnssGate gate = gate_gnss(state.spline, state.T_a(), input.gnss, config.gnss.gate_m);
+  spdlog::debug("graph: initial state, anchor and gate in {:.3f} s", watch.seconds());
   GraphProblem gp;
   for (int pass = 0;; ++pass) {
+    const Stopwatch pass_watch;
     gp = build_problem(state, input, config, gate.accepted, !res.georeferenced);
+    const double build_s = pass_watch.seconds();
     ceres::Solve(options, gp.problem.get(), &res.summary);
     ++res.solves;
+    spdlog::debug("graph: pass {}: problem built in {:.3f} s, solved in {:.3f} s ({} iterations, cost {:.6g} -> {:.6g})",
+                  pass, build_s, pass_watch.seconds() - build_s, res.summary.iterations.size(),
+                  res.summary.initial_cost, res.summary.final_cost);
+    if (spdlog::should_log(spdlog::level::trace)) {
+      spdlog::trace("graph: pass {} Ceres report:\n{}", pass, res.summary.FullReport());
+      for (const auto& it : res.summary.iterations)
+        spdlog::trace("graph: pass {} iteration {}: cost {:.9g}, step {:.3g}, {}, {:.3f} s", pass, it.iteration,
+                      it.cost, it.step_norm, it.step_is_successful ? "accepted" : "rejected",
+                      it.iteration_time_in_seconds);
+    }
     if (pass >= config.gnss.regate_iterations || input.gnss.empty() || config.gnss.gate_m <= 0.0) break;
     // Re-gate every fix against the optimised trajectory (recovers fixes the
     // initial prediction rejected because of odometry drift, and vice versa).
