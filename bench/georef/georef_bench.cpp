@@ -13,9 +13,11 @@
 // georef::scoring_points of every scan. GNSS 5 m off.
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
 #include <random>
 
 #include "georef/synthetic_scene.h"
+#include "georeg/common/log.h"
 #include "georeg/georef/grid_search.h"
 
 using namespace georeg;
@@ -90,6 +92,7 @@ void add_fixture_counters(benchmark::State& state, const LocalMapFixture& f) {
 }
 
 void BM_GridSearch(benchmark::State& state) {
+  if (const char* level = std::getenv("GEOREG_LOG")) georeg::set_log_level(level);  // debug: time per stage
   const LocalMapFixture& f = fixture();
   georef::GridSearchConfig grid;
   grid.radius_m = double(state.range(0));
@@ -112,18 +115,22 @@ void BM_GridSearch(benchmark::State& state) {
 }
 BENCHMARK(BM_GridSearch)->Args({8, 4})->Args({8, 2})->Args({16, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// Arg 1: with the height-map blocks the pipeline shares across local maps
+// (georef::RefineSetup), as the grid search scores; arg 0: the plain traversal.
 void BM_PlausibilityScore(benchmark::State& state) {
   const LocalMapFixture& f = fixture();
+  const georef::HeightMapBlocks blocks = georef::height_map_blocks(f.hmap);
+  const georef::HeightMapBlocks* b = state.range(0) != 0 ? &blocks : nullptr;
   std::size_t points = 0;
   for (auto _ : state) {
-    const auto r = georef::plausibility_score(f.hmap, f.input.scans, f.T_true, {});
+    const auto r = georef::plausibility_score(f.hmap, f.input.scans, f.T_true, {}, b);
     points = r.points;
     benchmark::DoNotOptimize(r.s_W);
   }
   state.counters["points"] = double(points);
   add_fixture_counters(state, f);
 }
-BENCHMARK(BM_PlausibilityScore)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlausibilityScore)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -159,3 +159,35 @@ TEST(GridSearch, EmptyLocalMapAndMapOutsideModelGiveReasons) {
   EXPECT_FALSE(r.accepted);
   EXPECT_NE(r.reason.find("outside"), std::string::npos) << r.reason;
 }
+
+TEST(GridSearch, RankingOnASubsampleKeepsTheBestOfTheFullScores) {
+  Scene s;
+  s.boxes = {{8, 16, -10, 4, 10}, {-18, -9, 5, 15, 14}, {-6, 2, -20, -12, 7}};
+  Fixture f;
+  build(s, f, Vector3d(6.5, -5.0, 0.0));
+  georef::GridSearchConfig all_points;
+  all_points.rank_point_stride = 1;
+  const auto full = georef::refine_local_map(f.model, f.hmap, f.input, all_points, {}, {});
+  georef::GridSearchConfig ranked;
+  ranked.rank_point_stride = 8;
+  const auto r = georef::refine_local_map(f.model, f.hmap, f.input, ranked, {}, {});
+  ASSERT_GT(r.hypotheses.size(), 1u);
+  // The same winner, with its score on all points; the rest ranked on an eighth.
+  EXPECT_EQ(r.accepted, full.accepted);
+  EXPECT_TRUE(r.T_ref.isApprox(full.T_ref, 1e-12));
+  EXPECT_EQ(r.score, full.score);
+  EXPECT_TRUE(r.hypotheses.front().fully_scored);
+  EXPECT_EQ(r.hypotheses.front().plausibility.points, full.hypotheses.front().plausibility.points);
+  std::size_t ranked_only = 0;
+  for (const auto& h : r.hypotheses) {
+    if (h.fully_scored) continue;
+    ++ranked_only;
+    EXPECT_LT(h.plausibility.s_W, r.score);
+    EXPECT_LT(h.plausibility.points, r.hypotheses.front().plausibility.points / 4);
+  }
+  EXPECT_GT(ranked_only, 0u);
+  // The information matrix is the kept hypothesis' (the others skip it).
+  EXPECT_GT(r.information.trace(), 0.0);
+  EXPECT_TRUE(r.information.isApprox(full.information, 1e-9));
+  for (std::size_t i = 1; i < r.hypotheses.size(); ++i) EXPECT_EQ(r.hypotheses[i].registration.information.trace(), 0.0);
+}

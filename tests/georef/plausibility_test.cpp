@@ -148,3 +148,41 @@ TEST(Plausibility, BlockSkippingGivesExactlyThePlainScores) {
   }
   EXPECT_GT(hits, 50);  // the random rays include hits (ends on the model), not only misses
 }
+
+TEST(Plausibility, ScoreIsTheMeanOfPerScanMeansAndAStrideScoresEveryNthPoint) {
+  // Several scans of different sizes and scores, scored in parallel: s_W must
+  // be the mean over scans of the per-scan mean of c_p ([P] eq. 4), exactly as
+  // point-by-point; point_stride k the same over every k-th point of each scan.
+  const auto map = make_map(10.0, 15.0, -5.0, 5.0, 8.0f);
+  const auto blocks = georeg::georef::height_map_blocks(map);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> ux(-9.0, 29.0), uy(-9.0, 9.0), uz(0.0, 9.0);
+  std::vector<georeg::georef::ScanRays> scans(7);
+  for (std::size_t k = 0; k < scans.size(); ++k) {
+    scans[k].origin = Vector3d(ux(rng), uy(rng), 10.0);
+    for (std::size_t j = 0; j < 50 + 37 * k; ++j) scans[k].points.emplace_back(float(ux(rng)), float(uy(rng)), float(uz(rng)));
+  }
+  const PlausibilityConfig cfg;
+  for (std::size_t stride : {std::size_t(1), std::size_t(3), std::size_t(8)}) {
+    double sum_scans = 0.0;
+    std::size_t n_scans = 0, n_points = 0;
+    for (const auto& scan : scans) {
+      double sum = 0.0;
+      std::size_t n = 0;
+      for (std::size_t j = 0; j < scan.points.size(); j += stride) {
+        const auto s = score_point(map, scan.origin, scan.points[j].cast<double>(), cfg, &blocks);
+        if (s.outside_map || s.interior) continue;
+        sum += s.c_p;
+        ++n;
+      }
+      if (n == 0) continue;
+      sum_scans += sum / double(n);
+      ++n_scans;
+      n_points += n;
+    }
+    const auto r = georeg::georef::plausibility_score(map, scans, Eigen::Isometry3d::Identity(), cfg, &blocks, stride);
+    EXPECT_EQ(r.scans, n_scans) << stride;
+    EXPECT_EQ(r.points, n_points) << stride;
+    EXPECT_NEAR(r.s_W, sum_scans / double(n_scans), 1e-15) << stride;
+  }
+}

@@ -158,6 +158,65 @@ TEST(Association, SoftResponsibilitiesAreTheNormalisedGaussianLikelihoods) {
   EXPECT_EQ(associate(scene, model, 0, Eigen::Isometry3d::Identity(), ac).size(), 1u);
 }
 
+TEST(Association, HardPicksTheMostLikelyCandidateOfAllNeighbours) {
+  // Many overlapping candidates of different shapes: the hard association must
+  // be the argmax of log N(r; 0, C) over SurfelMap::neighbours, with W = C^-1
+  // (plane_ratio > 0: n n^T / n^T C n for a planar winner), for any pose.
+  SurfelMapConfig cfg;
+  cfg.cell_sizes_m = {1.0};
+  cfg.min_points = 3;
+  SurfelMap model(cfg);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> U(0.0, 4.0);
+  std::normal_distribution<double> N(0.0, 1.0);
+  for (int i = 0; i < 6000; ++i) {
+    const Eigen::Vector3d p(U(rng), U(rng), 0.3 * U(rng));
+    model.add(Eigen::Vector3d(p.x(), p.y(), p.x() < 2.0 ? 0.05 * N(rng) + 0.5 : p.z()));  // planes and blobs
+  }
+  model.finalize();
+  ASSERT_GT(model.surfels(0).size(), 20u);
+  std::vector<Surfel> scene;
+  for (int i = 0; i < 300; ++i) {
+    Eigen::Matrix3d A = Eigen::Matrix3d::Random() * 0.1;
+    scene.push_back(make_surfel({U(rng), U(rng), 0.3 * U(rng)}, A * A.transpose() + 1e-3 * Eigen::Matrix3d::Identity()));
+  }
+  const Eigen::Isometry3d T = Eigen::Translation3d(0.05, -0.03, 0.02) * Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ());
+  for (double plane_ratio : {0.0, 0.1}) {
+    AssociationConfig ac = hard_nearest_cells();
+    ac.plane_ratio = plane_ratio;
+    const auto hard = associate(scene, model, 0, T, ac);
+    std::size_t checked = 0;
+    for (const auto& a : hard) {
+      const Surfel& s = scene[a.scene];
+      const Eigen::Vector3d q = T * s.mean;
+      std::vector<std::uint32_t> nb(kMaxNeighbours);
+      nb.resize(model.neighbours(0, q, ac.neighbourhood, nb.data()));
+      double best = -1e300;
+      std::uint32_t arg = 0;
+      for (std::uint32_t mi : nb) {
+        const Surfel& m = model.surfels(0)[mi];
+        const Eigen::Matrix3d C = m.cov_reg + T.linear() * s.cov_reg * T.linear().transpose();
+        const Eigen::Vector3d r = q - m.mean;
+        const double l = -0.5 * r.dot(C.inverse() * r) - 0.5 * std::log(C.determinant());
+        if (l > best) {
+          best = l;
+          arg = mi;
+        }
+      }
+      ASSERT_EQ(a.model, arg) << "scene surfel " << a.scene;
+      const Surfel& m = model.surfels(0)[arg];
+      const Eigen::Matrix3d C = m.cov_reg + T.linear() * s.cov_reg * T.linear().transpose();
+      const bool planar = plane_ratio > 0.0 && m.eigenvalues(0) <= plane_ratio * m.eigenvalues(1);
+      const Eigen::Matrix3d W =
+          planar ? Eigen::Matrix3d(m.normal * m.normal.transpose() / m.normal.dot(C * m.normal)) : C.inverse();
+      EXPECT_LT((a.W - W).norm(), 1e-9 * W.norm());
+      EXPECT_EQ(a.weight, 1.0);
+      ++checked;
+    }
+    EXPECT_GT(checked, 200u);
+  }
+}
+
 TEST(Reduction, GradientAndCostMatchNumericalDerivatives) {
   using namespace testing;
   auto pts = sample(city_block(10.0), 10.0, 0.01, 5);

@@ -263,5 +263,32 @@ TEST(Registration, ConditionNumberHelpers) {
   H(2, 2) = 0.0;
   EXPECT_EQ(translational_condition_number(H), std::numeric_limits<double>::infinity());
 }
+TEST(Registration, InformationOnRequestEqualsTheRegistrationsOwn) {
+  // A search registers many hypotheses without their information and asks for
+  // the kept one's: registration_information at the final pose must be what
+  // register_surfels reports for a subsampled registration.
+  const auto T_true = make_pose({0.4, -0.3, 0.1}, 0.3, -0.2, 2.0);
+  const Fixture f = make_fixture(city_block(), T_true);
+  RegistrationConfig cfg;
+  cfg.association.type = AssociationType::kHard;
+  std::size_t finest = 0;
+  for (std::size_t l = 0; l < f.scene.num_levels(); ++l) finest = std::max(finest, f.scene.surfels(l).size());
+  cfg.max_scene_surfels = static_cast<int>(finest / 3);
+  const auto with = register_surfels(f.model, f.scene, Eigen::Isometry3d::Identity(), cfg);
+  const auto without = register_surfels(f.model, f.scene, Eigen::Isometry3d::Identity(), cfg, Information::kSkip);
+  EXPECT_EQ(without.T_model_scene.matrix(), with.T_model_scene.matrix());
+  EXPECT_EQ(without.information, Matrix6d::Zero());
+  ASSERT_GT(with.information.trace(), 0.0);
+  const Matrix6d asked = registration_information(f.model, f.scene, with.T_model_scene, cfg);
+  EXPECT_TRUE(asked.isApprox(with.information, 1e-12));
+  // Same with the D2D Hessian as information.
+  cfg.geometric_information = false;
+  const auto h = register_surfels(f.model, f.scene, Eigen::Isometry3d::Identity(), cfg);
+  EXPECT_TRUE(registration_information(f.model, f.scene, h.T_model_scene, cfg).isApprox(h.information, 1e-12));
+  // No shared level: zero.
+  cfg.cell_sizes_m = {3.3};
+  EXPECT_EQ(registration_information(f.model, f.scene, h.T_model_scene, cfg), Matrix6d::Zero());
+}
+
 }  // namespace
 }  // namespace georeg::surfel

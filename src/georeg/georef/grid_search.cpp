@@ -158,22 +158,28 @@ RefinementResult refine_local_map(const surfel::SurfelMap& model_surfels, const 
     h.offset = offset_to(local.T_map_local_init, local.center_local, h.T_init);
     h.registration.T_model_scene = h.T_init;
   }
-  for (std::size_t li = 0; li < cells.size(); ++li) {
-    const bool finest = li + 1 == cells.size();
-    const Stopwatch level_watch;
+  const auto level_config = [&](std::size_t li) {
     surfel::RegistrationConfig cfg = grid.registration;
     cfg.cell_sizes_m = {cells[li]};
-    if (!finest) {
+    if (li + 1 < cells.size()) {
       cfg.lm = grid.coarse_lm;
       cfg.association.neighbourhood = grid.coarse_neighbourhood;
+      if (grid.coarse_max_scene_surfels > 0) cfg.max_scene_surfels = grid.coarse_max_scene_surfels;
     } else {
       cfg.association.plane_ratio = grid.fine_plane_ratio;
     }
+    return cfg;
+  };
+  for (std::size_t li = 0; li < cells.size(); ++li) {
+    const bool finest = li + 1 == cells.size();
+    const Stopwatch level_watch;
+    const surfel::RegistrationConfig cfg = level_config(li);
     out.n_per_level.push_back(unique.size());
+    // The information matrix only of the hypothesis kept (below).
     tbb::parallel_for(std::size_t(0), unique.size(), [&](std::size_t i) {
       surfel::RegistrationResult& acc = unique[i].registration;
-      surfel::RegistrationResult r =
-          surfel::register_surfels(model_surfels, *local.surfels, acc.T_model_scene, cfg);
+      surfel::RegistrationResult r = surfel::register_surfels(model_surfels, *local.surfels, acc.T_model_scene, cfg,
+                                                              surfel::Information::kSkip);
       // A skipped level (too few associations) leaves the pose and the result
       // of the previous level, as within one coarse-to-fine registration.
       r.levels.insert(r.levels.begin(), acc.levels.begin(), acc.levels.end());
@@ -185,6 +191,13 @@ RefinementResult refine_local_map(const surfel::SurfelMap& model_surfels, const 
       acc = std::move(r);
     });
     (finest ? out.fine_ms : out.coarse_ms) += level_watch.milliseconds();
+    if (spdlog::should_log(spdlog::level::trace)) {
+      std::size_t iterations = 0;
+      for (const Hypothesis& h : unique)
+        if (!h.registration.levels.empty()) iterations += std::size_t(h.registration.levels.back().iterations);
+      spdlog::trace("grid search: level {} m: {} hypotheses, {} LM iterations, {:.0f} ms", cells[li], unique.size(),
+                    iterations, level_watch.milliseconds());
+    }
     if (!finest && grid.level_merge_fraction > 0.0)
       unique = grid_search_merge(std::move(unique), grid.level_merge_fraction * cells[li],
                                  grid.coarse_merge_rotation_deg, false);
@@ -200,14 +213,47 @@ RefinementResult refine_local_map(const surfel::SurfelMap& model_surfels, const 
   HeightMapBlocks own_blocks;
   if (!local.height_blocks) own_blocks = height_map_blocks(height_map);
   const HeightMapBlocks* blocks = local.height_blocks ? local.height_blocks : &own_blocks;
+  // Ranked on a subsample first (GridSearchConfig::rank_point_stride); the
+  // close contenders, and always the first-ranked, on all points.
+  const auto stride = static_cast<std::size_t>(std::max(grid.rank_point_stride, 1));
   tbb::parallel_for(std::size_t(0), unique.size(), [&](std::size_t i) {
     unique[i].plausibility =
-        plausibility_score(height_map, local.scans, unique[i].registration.T_model_scene, plaus, blocks);
+        plausibility_score(height_map, local.scans, unique[i].registration.T_model_scene, plaus, blocks, stride);
   });
+  if (stride == 1) {
+    for (Hypothesis& h : unique) h.fully_scored = true;
+  } else {
+    double best_rank = -std::numeric_limits<double>::infinity();
+    for (const Hypothesis& h : unique) best_rank = std::max(best_rank, h.plausibility.s_W);
+    std::vector<std::size_t> contenders;
+    for (std::size_t i = 0; i < unique.size(); ++i)
+      if (unique[i].plausibility.s_W >= best_rank - grid.rank_margin) contenders.push_back(i);
+    spdlog::trace("grid search: {} of {} minima within {} of the best ranking s_W {:.3f}", contenders.size(),
+                  unique.size(), grid.rank_margin, best_rank);
+    tbb::parallel_for(std::size_t(0), contenders.size(), [&](std::size_t k) {
+      Hypothesis& h = unique[contenders[k]];
+      h.plausibility = plausibility_score(height_map, local.scans, h.registration.T_model_scene, plaus, blocks);
+      h.fully_scored = true;
+    });
+  }
   std::stable_sort(unique.begin(), unique.end(), [](const Hypothesis& a, const Hypothesis& b) {
+    if (a.fully_scored != b.fully_scored) return a.fully_scored;
     return a.plausibility.s_W > b.plausibility.s_W;
   });
-  const Hypothesis& best = unique.front();
+  Hypothesis& best = unique.front();
+  // Its information on the finest level its registration used (as within one
+  // coarse-to-fine registration: a skipped level keeps the previous one's).
+  for (std::size_t li = cells.size(); li-- > 0;) {
+    const auto& levels = best.registration.levels;
+    const bool used = std::any_of(levels.begin(), levels.end(), [&](const surfel::LevelResult& l) {
+      return !l.skipped && l.cell_size_m == cells[li];
+    });
+    if (!used) continue;
+    best.registration.information =
+        surfel::registration_information(model_surfels, *local.surfels, best.registration.T_model_scene,
+                                         level_config(li));
+    break;
+  }
   out.T_ref = best.registration.T_model_scene;
   out.score = best.plausibility.s_W;
   out.information = best.registration.information;

@@ -81,6 +81,22 @@ struct GridSearchConfig {
   /// Finest level: point-to-plane weighting of planar model surfels
   /// (surfel::AssociationConfig::plane_ratio; 0 = D2D as on the coarse levels).
   double fine_plane_ratio = 0.0;
+  /// Scene surfels registered per coarse level (0 = registration.max_scene_surfels).
+  /// The coarse levels only bring a hypothesis into the finest level's basin:
+  /// on the campus / canyon flights 500 (of ~900 at 4 m, ~3 000 at 2 m) gives
+  /// the same accepted maps (26/26, 20/23), RMSE within 3 mm and 0 false
+  /// accepts as 1000, at 0.72 / 0.86 of the median search time; 250 the same again.
+  int coarse_max_scene_surfels = 500;
+  /// s_W of the distinct minima in two rounds: all ranked on every
+  /// rank_point_stride-th scoring point of each scan, then those within
+  /// rank_margin of the best ranking score scored on all of them; the best
+  /// full score wins. An eighth of ~1000 points per scan estimates s_W to
+  /// ~±0.007 on a 26-scan local map (c_p has σ ≲ 0.4), 7× below the margin.
+  /// Campus / canyon flights: strides 1, 4 and 8 accept the same maps at the
+  /// same poses; the median search falls 280 → 141 → 96 ms (campus). 1 = every
+  /// minimum scored on all points.
+  int rank_point_stride = 8;
+  double rank_margin = 0.05;
   surfel::RegistrationConfig registration = grid_search_default_registration();
 };
 template <class V>
@@ -106,6 +122,15 @@ void describe(V& v, GridSearchConfig& c) {
   v.field("fine_plane_ratio", c.fine_plane_ratio,
           "finest level: only the normal distance to planar model surfels (lambda0 <= ratio * lambda1) "
           "counts; 0 = D2D").range(0.0, 1.0);
+  v.field("coarse_max_scene_surfels", c.coarse_max_scene_surfels,
+          "scene surfels registered per coarse level (even stride; 0 = registration.max_scene_surfels)")
+      .range(0, 1000000000);
+  v.field("rank_point_stride", c.rank_point_stride,
+          "rank the distinct minima by s_W on every n-th scoring point first; only those within rank_margin "
+          "of the best are scored on all points (1 = all on all points)").range(1, 1000);
+  v.field("rank_margin", c.rank_margin,
+          "minima whose ranking s_W is within this of the best ranking s_W are scored on all points")
+      .range(0.0, 1.0);
   v.section("registration", c.registration, "registration of the local map against the model (MARS)");
 }
 
@@ -152,6 +177,9 @@ struct Hypothesis {
   surfel::RegistrationResult registration;           ///< T_model_scene = converged T_map_local
   PlausibilityResult plausibility;                   ///< at the converged pose
   int merged = 1;                                    ///< hypotheses that converged here
+  /// plausibility on all scoring points; false: on the ranking subsample only
+  /// (GridSearchConfig::rank_point_stride), being no contender for the best.
+  bool fully_scored = false;
 };
 
 struct RefinementResult {

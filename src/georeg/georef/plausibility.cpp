@@ -5,19 +5,27 @@
 #include <limits>
 #include <unordered_set>
 
+#include <tbb/parallel_for.h>
+
 namespace georeg::georef {
 
 namespace {
 
-// Fraction t of the horizontal ray o → p at the projection of a cell centre.
+// Fraction t of the horizontal ray o → p at the projection of a cell centre,
+// t(ix, iy) = ((c(ix, iy) - o) · dir) / |dir|^2, linear in the cell indices.
 struct RayGeometry {
   Eigen::Vector2d o, dir;  // dir = p_xy - o_xy
   double len2 = 0.0;       // |dir|^2
-  double t_of(const model::HeightMap& map, int ix, int iy) const {
-    if (len2 <= 0.0) return 1.0;
-    const Eigen::Vector2d c(map.center_x(ix), map.center_y(iy));
-    return (c - o).dot(dir) / len2;
+  double t0 = 0.0, tx = 0.0, ty = 0.0;  // t = t0 + tx ix + ty iy
+  RayGeometry(const model::HeightMap& map, const Eigen::Vector2d& o_xy, const Eigen::Vector2d& dir_xy)
+      : o(o_xy), dir(dir_xy), len2(dir_xy.squaredNorm()) {
+    if (len2 <= 0.0) return;
+    const Eigen::Vector2d c0(map.center_x(0), map.center_y(0));
+    t0 = (c0 - o).dot(dir) / len2;
+    tx = map.cell_size() * dir.x() / len2;
+    ty = map.cell_size() * dir.y() / len2;
   }
+  double t_of(int ix, int iy) const { return len2 > 0.0 ? t0 + tx * ix + ty * iy : 1.0; }
 };
 
 }  // namespace
@@ -46,14 +54,14 @@ PointScore score_point(const model::HeightMap& map, const Eigen::Vector3d& o, co
                        const PlausibilityConfig& cfg, const HeightMapBlocks* blocks) {
   PointScore s;
   const double length = (p - o).norm();
-  RayGeometry ray{o.head<2>(), (p - o).head<2>(), (p - o).head<2>().squaredNorm()};
+  const RayGeometry ray(map, o.head<2>(), (p - o).head<2>());
   const int pix = map.cell_x(p.x()), piy = map.cell_y(p.y());
   if (!map.in_bounds(pix, piy) || std::isnan(map.height(pix, piy)) || length <= 0.0) {
     s.outside_map = true;
     return s;
   }
   // Discretised d_p: p's cell centre projected on the ray.
-  const double t_p = std::clamp(ray.t_of(map, pix, piy), 0.0, 1.0);
+  const double t_p = std::clamp(ray.t_of(pix, piy), 0.0, 1.0);
   s.d_p = std::max(t_p * length, 0.0);
   // Extend the traversal by theta beyond p (3D distance), so that a model
   // surface just behind the measured point is found.
@@ -76,25 +84,29 @@ PointScore score_point(const model::HeightMap& map, const Eigen::Vector3d& o, co
   const int pbx = pix >> shift, pby = piy >> shift;
   const double dt_block =
       ray.len2 > 0.0 ? std::sqrt(2.0) * double(1 << shift) * map.cell_size() / std::sqrt(ray.len2) : 0.0;
-  int skip_bx = std::numeric_limits<int>::min(), skip_by = 0;
+  // A block is tested once, at the first of its cells on the ray: passing over
+  // fewer blocks than possible leaves the scores unchanged.
+  int tested_bx = std::numeric_limits<int>::min(), tested_by = 0;
+  bool skip_block = false;
   model::HeightMap::for_each_cell_on_line(oix, oiy, eix, eiy, [&](int ix, int iy) {
     if (blocks) {
       const int bx = ix >> shift, by = iy >> shift;
-      if (bx == skip_bx && by == skip_by) return true;
-      if (std::isnan(t_hit) && !single_cell && (bx != pbx || by != pby)) {
-        const float bm = blocks->at(bx, by);
-        if (!std::isnan(bm)) {
-          const double t = ray.t_of(map, ix, iy);
-          const double t0 = t - dt_block, t1 = t + dt_block;
-          const double h_r_min = std::min(o.z() + t0 * (p.z() - o.z()), o.z() + t1 * (p.z() - o.z()));
-          const bool away = t1 * length < s.d_p - cfg.theta_m || t0 * length > s.d_p + cfg.theta_m;
-          if (away && double(bm) <= h_r_min + cfg.intersection_margin_m) {
-            skip_bx = bx;
-            skip_by = by;
-            return true;
+      if (bx != tested_bx || by != tested_by) {
+        tested_bx = bx;
+        tested_by = by;
+        skip_block = false;
+        if (std::isnan(t_hit) && !single_cell && (bx != pbx || by != pby)) {
+          const float bm = blocks->at(bx, by);
+          if (!std::isnan(bm)) {
+            const double t = ray.t_of(ix, iy);
+            const double t0 = t - dt_block, t1 = t + dt_block;
+            const double h_r_min = std::min(o.z() + t0 * (p.z() - o.z()), o.z() + t1 * (p.z() - o.z()));
+            const bool away = t1 * length < s.d_p - cfg.theta_m || t0 * length > s.d_p + cfg.theta_m;
+            skip_block = away && double(bm) <= h_r_min + cfg.intersection_margin_m;
           }
         }
       }
+      if (skip_block) return true;
     }
     if (!single_cell && ix == oix && iy == oiy) return true;  // the sensor's own cell
     const float hm = map.height(ix, iy);
@@ -102,7 +114,7 @@ PointScore score_point(const model::HeightMap& map, const Eigen::Vector3d& o, co
       left_map = true;
       return false;
     }
-    const double t = single_cell ? 1.0 : ray.t_of(map, ix, iy);
+    const double t = single_cell ? 1.0 : ray.t_of(ix, iy);
     const double d = t * length;
     if (std::abs(d - s.d_p) <= cfg.theta_m || (ix == pix && iy == piy)) h_pm = std::max(h_pm, double(hm));
     const double h_r = o.z() + t * (p.z() - o.z());  // ray height, interpolated (extrapolated beyond p)
@@ -169,32 +181,46 @@ std::vector<Eigen::Vector3f> scoring_points(const std::vector<Eigen::Vector3f>& 
 
 PlausibilityResult plausibility_score(const model::HeightMap& map, const std::vector<ScanRays>& scans,
                                       const Eigen::Isometry3d& T_map_local,
-                                      const PlausibilityConfig& cfg, const HeightMapBlocks* blocks) {
-  PlausibilityResult r;
-  double sum_scans = 0.0, sum_ray = 0.0, sum_hit = 0.0;
-  for (const auto& scan : scans) {
+                                      const PlausibilityConfig& cfg, const HeightMapBlocks* blocks,
+                                      std::size_t point_stride) {
+  const std::size_t stride = std::max<std::size_t>(point_stride, 1);
+  // Per-scan sums on worker threads, added in scan order (deterministic).
+  struct ScanSums {
+    double c_p = 0.0, c_ray = 0.0, c_hit = 0.0;
+    std::size_t n = 0, outside = 0, interior = 0;
+  };
+  std::vector<ScanSums> sums(scans.size());
+  tbb::parallel_for(std::size_t(0), scans.size(), [&](std::size_t k) {
+    const ScanRays& scan = scans[k];
+    ScanSums& u = sums[k];
     const Eigen::Vector3d o = T_map_local * scan.origin;
-    double sum = 0.0;
-    std::size_t n = 0;
-    for (const auto& pf : scan.points) {
-      const PointScore s = score_point(map, o, T_map_local * pf.cast<double>(), cfg, blocks);
+    for (std::size_t j = 0; j < scan.points.size(); j += stride) {
+      const PointScore s = score_point(map, o, T_map_local * scan.points[j].cast<double>(), cfg, blocks);
       if (s.outside_map) {
-        ++r.outside;
+        ++u.outside;
         continue;
       }
       if (s.interior) {
-        ++r.interior;
+        ++u.interior;
         continue;
       }
-      sum += s.c_p;
-      sum_ray += s.c_ray;
-      sum_hit += s.c_hit;
-      ++n;
+      u.c_p += s.c_p;
+      u.c_ray += s.c_ray;
+      u.c_hit += s.c_hit;
+      ++u.n;
     }
-    if (n == 0) continue;
-    sum_scans += sum / static_cast<double>(n);  // [P] eq. (4), inner mean over P
+  });
+  PlausibilityResult r;
+  double sum_scans = 0.0, sum_ray = 0.0, sum_hit = 0.0;
+  for (const ScanSums& u : sums) {
+    r.outside += u.outside;
+    r.interior += u.interior;
+    if (u.n == 0) continue;
+    sum_scans += u.c_p / static_cast<double>(u.n);  // [P] eq. (4), inner mean over P
+    sum_ray += u.c_ray;
+    sum_hit += u.c_hit;
     ++r.scans;
-    r.points += n;
+    r.points += u.n;
   }
   if (r.scans > 0) {
     r.s_W = sum_scans / static_cast<double>(r.scans);  // [P] eq. (4), outer mean over W

@@ -125,8 +125,12 @@ std::vector<Eigen::Vector3f> scoring_points(const std::vector<Eigen::Vector3f>& 
 
 /// s_W of the local map placed by T_map_local. Scans should already be voxel
 /// filtered (voxel_filter, once per local map: it does not depend on the pose).
+/// point_stride > 1 scores only every point_stride-th point of each scan (a
+/// cheaper estimate, for ranking many poses). Scans run in parallel; the sums
+/// are added in scan order, so the result does not depend on the threads.
 PlausibilityResult plausibility_score(const model::HeightMap& map, const std::vector<ScanRays>& scans,
                                       const Eigen::Isometry3d& T_map_local,
-                                      const PlausibilityConfig& config, const HeightMapBlocks* blocks = nullptr);
+                                      const PlausibilityConfig& config, const HeightMapBlocks* blocks = nullptr,
+                                      std::size_t point_stride = 1);
 
 }  // namespace georeg::georef

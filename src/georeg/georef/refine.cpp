@@ -210,6 +210,7 @@ LocalMapRefinement refine_local_map(const odometry::LocalMap& W, const RefineInp
       rec.p_world = T.translation() + in.origin;
       rec.yaw_rad = yaw_of(T.linear());
       rec.s_W = h.plausibility.s_W;
+      rec.s_W_points = h.plausibility.points;
       if (i == 0) {
         rec.kappa_local = r.kappa_local;
         rec.kappa_model = r.kappa_model;
@@ -230,13 +231,13 @@ LocalMapRefinement refine_local_map(const odometry::LocalMap& W, const RefineInp
 
 void write_hypotheses_csv(const std::string& path, const std::vector<HypothesisRecord>& records) {
   io::CsvWriter w(path, {"local_map", "t_ref", "dx", "dy", "dyaw_deg", "x_init", "y_init", "x", "y", "z", "yaw_deg",
-                         "s_W", "kappa_local", "kappa_model", "merged", "best", "accepted"});
+                         "s_W", "s_W_points", "kappa_local", "kappa_model", "merged", "best", "accepted"});
   for (const HypothesisRecord& r : records) {
     w.add_int(static_cast<long long>(r.local_map)).add_time(r.t_ref);
     w.add(r.offset.x()).add(r.offset.y()).add(r.offset.z() * kRadToDeg);
     w.add(r.p_world_init.x()).add(r.p_world_init.y());
     w.add(r.p_world.x()).add(r.p_world.y()).add(r.p_world.z()).add(r.yaw_rad * kRadToDeg);
-    w.add(r.s_W).add(r.kappa_local).add(r.kappa_model);
+    w.add(r.s_W).add_int(static_cast<long long>(r.s_W_points)).add(r.kappa_local).add(r.kappa_model);
     w.add_int(r.merged).add_int(r.best ? 1 : 0).add_int(r.accepted ? 1 : 0);
     w.end_row();
   }

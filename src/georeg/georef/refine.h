@@ -149,6 +149,7 @@ struct HypothesisRecord {
   Eigen::Vector3d p_world = Eigen::Vector3d::Zero();            ///< body at t_ref, converged
   double yaw_rad = 0.0;                               ///< converged body yaw (map frame)
   double s_W = 0.0, kappa_local = 0.0, kappa_model = 0.0;
+  std::size_t s_W_points = 0;  ///< points s_W was computed on (fewer: the ranking subsample only)
   int merged = 1;                                     ///< hypotheses that converged here
   bool best = false, accepted = false;
 };

@@ -18,6 +18,69 @@ struct Candidate {
   Eigen::Matrix3d W;
 };
 
+// Hard association: the candidate of highest log N(r; 0, C) = -½ (rᵀ C⁻¹ r +
+// log det C) + const. rᵀ C⁻¹ r from the adjugate (C is symmetric), and C⁻¹
+// (or the plane weight) only for the winner.
+void associate_one_hard(std::uint32_t si, const Surfel& s, const SurfelMap& model, std::size_t level,
+                        const Eigen::Isometry3d& T, const AssociationConfig& cfg, std::vector<Association>& out) {
+  const Eigen::Vector3d q = T * s.mean;
+  const Eigen::Matrix3d R = T.linear();
+  const Eigen::Matrix3d RSR = R * s.cov_reg * R.transpose();
+  const auto& ms = model.surfels(level);
+  std::uint32_t nb[kMaxNeighbours];
+  const std::size_t n_nb = model.neighbours(level, q, cfg.neighbourhood, nb);
+  for (std::size_t k = 0; k < n_nb; ++k) __builtin_prefetch(&ms[nb[k]]);
+  // The best so far by e2 + log det (lower is better); a candidate is
+  // compared through log(det_b / det_c), bounded by 1 - det_c/det_b <= log <=
+  // det_b/det_c - 1 so that most comparisons need no logarithm.
+  bool found = false;
+  double best_e2 = 0.0, best_det = 1.0;
+  std::uint32_t best_mi = 0;
+  Eigen::Matrix3d best_C;
+  for (std::size_t k = 0; k < n_nb; ++k) {
+    const std::uint32_t mi = nb[k];
+    const Surfel& m = ms[mi];
+    const Eigen::Matrix3d C = m.cov_reg + RSR;
+    const double a00 = C(1, 1) * C(2, 2) - C(1, 2) * C(1, 2);
+    const double a01 = C(0, 2) * C(1, 2) - C(0, 1) * C(2, 2);
+    const double a02 = C(0, 1) * C(1, 2) - C(0, 2) * C(1, 1);
+    const double a11 = C(0, 0) * C(2, 2) - C(0, 2) * C(0, 2);
+    const double a12 = C(0, 1) * C(0, 2) - C(0, 0) * C(1, 2);
+    const double a22 = C(0, 0) * C(1, 1) - C(0, 1) * C(0, 1);
+    const double det = C(0, 0) * a00 + C(0, 1) * a01 + C(0, 2) * a02;
+    if (!(det > 0.0)) continue;
+    const Eigen::Vector3d r = q - m.mean;
+    const double e2 = (a00 * r.x() * r.x() + a11 * r.y() * r.y() + a22 * r.z() * r.z() +
+                       2.0 * (a01 * r.x() * r.y() + a02 * r.x() * r.z() + a12 * r.y() * r.z())) /
+                      det;
+    bool better = !found;
+    if (found) {
+      const double de2 = e2 - best_e2, ratio = best_det / det;  // better iff de2 < log(ratio)
+      if (de2 >= ratio - 1.0)
+        better = false;
+      else if (de2 < 1.0 - 1.0 / ratio)
+        better = true;
+      else
+        better = de2 < std::log(ratio);
+    }
+    if (better) {
+      found = true;
+      best_e2 = e2;
+      best_det = det;
+      best_mi = mi;
+      best_C = C;
+    }
+  }
+  if (!found) return;
+  const Surfel& m = ms[best_mi];
+  if (cfg.plane_ratio > 0.0 && m.eigenvalues(0) <= cfg.plane_ratio * m.eigenvalues(1)) {
+    const double var_n = m.normal.dot(best_C * m.normal);  // > 0: C is SPD
+    out.push_back({si, best_mi, 1.0, m.normal * m.normal.transpose() / var_n});
+    return;
+  }
+  out.push_back({si, best_mi, 1.0, best_C.inverse()});
+}
+
 void associate_one(std::uint32_t si, const Surfel& s, const SurfelMap& model, std::size_t level,
                    const Eigen::Isometry3d& T, const AssociationConfig& cfg,
                    std::vector<Candidate>& cand, std::vector<Association>& out) {
@@ -86,9 +149,12 @@ std::vector<Association> associate(const std::vector<Surfel>& scene, const Surfe
         for (std::size_t c = r.begin(); c != r.end(); ++c) {
           auto& out = parts[c];
           const std::size_t end = std::min(scene.size(), (c + 1) * kChunk);
-          for (std::size_t i = c * kChunk; i < end; ++i)
-            associate_one(static_cast<std::uint32_t>(i), scene[i], model, model_level, T, cfg, cand,
-                          out);
+          for (std::size_t i = c * kChunk; i < end; ++i) {
+            if (cfg.type == AssociationType::kHard)
+              associate_one_hard(static_cast<std::uint32_t>(i), scene[i], model, model_level, T, cfg, out);
+            else
+              associate_one(static_cast<std::uint32_t>(i), scene[i], model, model_level, T, cfg, cand, out);
+          }
         }
       },
       tbb::simple_partitioner());

@@ -42,10 +42,31 @@ std::vector<LevelPair> level_pairs(const SurfelMap& model, const RegistrationCon
   return out;
 }
 
+/// Information of `scene` at T on level pair p: from `associations` (the last
+/// set of the optimisation, with its cost Hessian H) or, when null, from
+/// every scene surfel associated at T.
+Matrix6d information_at(const SurfelMap& model, const LevelPair& p, const std::vector<Surfel>& scene,
+                        const Eigen::Isometry3d& T, const RegistrationConfig& cfg, bool scene_has_shape,
+                        const std::vector<Association>* associations, const Matrix6d* H) {
+  std::vector<Association> own;
+  Matrix6d own_H;
+  if (associations == nullptr) {
+    own = associate(scene, model, p.model, T, cfg.association);
+    own_H = linearize(scene, model.surfels(p.model), own, T, cfg.kernel).H;
+    associations = &own;
+    H = &own_H;
+  }
+  return cfg.geometric_information
+             ? geometric_information(scene, model.surfels(p.model), *associations, T, cfg.kernel,
+                                     cfg.information_normal_ratio, cfg.information_max_normal_angle_deg * kDegToRad,
+                                     scene_has_shape)
+             : *H;
+}
+
 template <class SceneOf>
 RegistrationResult run(const SurfelMap& model, const std::vector<LevelPair>& pairs,
                        const Eigen::Isometry3d& T_init, const RegistrationConfig& cfg,
-                       bool scene_has_shape, SceneOf&& scene_of) {
+                       bool scene_has_shape, Information information, SceneOf&& scene_of) {
   if (model.dirty())
     throw std::invalid_argument("register_surfels: model map has points added after finalize()");
   RegistrationResult res;
@@ -85,22 +106,13 @@ RegistrationResult run(const SurfelMap& model, const std::vector<LevelPair>& pai
       finest_pair = i;
     }
   }
-  if (finest.iterations > 0) {
+  if (finest.iterations > 0 && information == Information::kCompute) {
     const LevelPair& p = pairs[finest_pair];
     const auto max_n = static_cast<std::size_t>(cfg.max_scene_surfels);
-    if (max_n > 0 && scene_of(p.scene).size() > max_n) {
-      // Registered on a subsample: the information from every scene surfel at the optimum.
-      finest.final_associations = associate(scene_of(p.scene), model, p.model, finest.T_model_scene, cfg.association);
-      finest.H = linearize(scene_of(p.scene), model.surfels(p.model), finest.final_associations, finest.T_model_scene,
-                           cfg.kernel).H;
-    }
-    res.information =
-        cfg.geometric_information
-            ? geometric_information(scene_of(p.scene), model.surfels(p.model),
-                                    finest.final_associations, finest.T_model_scene, cfg.kernel,
-                                    cfg.information_normal_ratio,
-                                    cfg.information_max_normal_angle_deg * kDegToRad, scene_has_shape)
-            : finest.H;
+    // Registered on a subsample: the information from every scene surfel at the optimum.
+    const bool all_surfels = max_n > 0 && scene_of(p.scene).size() > max_n;
+    res.information = information_at(model, p, scene_of(p.scene), finest.T_model_scene, cfg, scene_has_shape,
+                                      all_surfels ? nullptr : &finest.final_associations, &finest.H);
   }
   return res;
 }
@@ -108,12 +120,23 @@ RegistrationResult run(const SurfelMap& model, const std::vector<LevelPair>& pai
 }  // namespace
 
 RegistrationResult register_surfels(const SurfelMap& model, const SurfelMap& scene,
-                                    const Eigen::Isometry3d& T_init, const RegistrationConfig& cfg) {
+                                    const Eigen::Isometry3d& T_init, const RegistrationConfig& cfg,
+                                    Information information) {
   if (scene.dirty())
     throw std::invalid_argument("register_surfels: scene map has points added after finalize()");
   const auto pairs = level_pairs(model, cfg, [&](double c) { return find_level(scene, c); });
-  return run(model, pairs, T_init, cfg, true,
+  return run(model, pairs, T_init, cfg, true, information,
              [&](std::size_t l) -> const std::vector<Surfel>& { return scene.surfels(l); });
+}
+
+Matrix6d registration_information(const SurfelMap& model, const SurfelMap& scene,
+                                  const Eigen::Isometry3d& T_model_scene, const RegistrationConfig& cfg) {
+  if (model.dirty() || scene.dirty())
+    throw std::invalid_argument("registration_information: a map has points added after finalize()");
+  const auto pairs = level_pairs(model, cfg, [&](double c) { return find_level(scene, c); });
+  if (pairs.empty()) return Matrix6d::Zero();
+  return information_at(model, pairs.back(), scene.surfels(pairs.back().scene), T_model_scene, cfg, true, nullptr,
+                        nullptr);
 }
 
 RegistrationResult register_points_to_surfels(const SurfelMap& model,
@@ -133,7 +156,7 @@ RegistrationResult register_points_to_surfels(const SurfelMap& model,
     pseudo.push_back(s);
   }
   const auto pairs = level_pairs(model, cfg, [](double) { return std::ptrdiff_t{0}; });
-  return run(model, pairs, T_init, cfg, false,
+  return run(model, pairs, T_init, cfg, false, Information::kCompute,
              [&](std::size_t) -> const std::vector<Surfel>& { return pseudo; });
 }
 

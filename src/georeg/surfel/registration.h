@@ -69,12 +69,27 @@ void describe(V& v, RegistrationConfig& c) {
           "normals agree within this angle [deg]").range(0.0, 90.0);
 }
 
+/// Whether a registration also computes its information matrix. A search
+/// that registers many hypotheses and keeps one (the grid search, [P] III-C)
+/// skips it and asks registration_information() for the one it keeps.
+enum class Information { kCompute, kSkip };
+
 /// Registers `scene` (its own frame) against `model`; both must be finalized.
 /// Empty maps / no shared level / too few associations → converged = false,
-/// T = T_init, zero information (no exception).
+/// T = T_init, zero information (no exception). With Information::kSkip the
+/// result's information stays zero.
 RegistrationResult register_surfels(const SurfelMap& model, const SurfelMap& scene,
                                     const Eigen::Isometry3d& T_model_scene_init,
-                                    const RegistrationConfig& config = {});
+                                    const RegistrationConfig& config = {},
+                                    Information information = Information::kCompute);
+
+/// The information matrix of `scene` against `model` at the pose
+/// T_model_scene, on the finest level of config.cell_sizes_m that both maps
+/// have (every shared level when empty): every scene surfel associated at T —
+/// what register_surfels reports for a registration of a scene subsample
+/// (max_scene_surfels) that ends at T. Zero when no level is shared.
+Matrix6d registration_information(const SurfelMap& model, const SurfelMap& scene,
+                                  const Eigen::Isometry3d& T_model_scene, const RegistrationConfig& config = {});
 
 /// Registers raw points (scene frame; NaN points skipped) against `model`:
 /// each point acts as a scene surfel with covariance point_sigma_m² I, at
