@@ -136,7 +136,8 @@ void basin_pose_error(const Eigen::Isometry3d& A, const Eigen::Isometry3d& B, co
 
 // georef::refine_local_map's registration of ONE hypothesis (grid_search.cpp):
 // level by level, coarse levels with the coarse LM / neighbourhood, the finest
-// with registration.lm and fine_plane_ratio; a skipped level keeps the pose.
+// with registration.lm and fine_plane_ratio (grid_search_level_config), no
+// information matrix (only the kept hypothesis gets one); a skipped level keeps the pose.
 georeg::surfel::RegistrationResult basin_grid_search_registration(const georeg::surfel::SurfelMap& model,
                                                                   const georeg::surfel::SurfelMap& local,
                                                                   const Eigen::Isometry3d& T_init,
@@ -148,20 +149,14 @@ georeg::surfel::RegistrationResult basin_grid_search_registration(const georeg::
   if (level_poses) level_poses->clear();
   acc.T_model_scene = T_init;
   for (std::size_t li = 0; li < cells.size(); ++li) {
-    georeg::surfel::RegistrationConfig cfg = grid.registration;
-    cfg.cell_sizes_m = {cells[li]};
-    if (li + 1 < cells.size()) {
-      cfg.lm = grid.coarse_lm;
-      cfg.association.neighbourhood = grid.coarse_neighbourhood;
-    } else {
-      cfg.association.plane_ratio = grid.fine_plane_ratio;
-    }
+    const georeg::surfel::RegistrationConfig cfg = georeg::georef::grid_search_level_config(grid, cells, li);
     // --fine-points (experiment, not the grid search): the finest level registers
     // the local map's points instead of its surfels (no scene grid).
     georeg::surfel::RegistrationResult r =
         fine_points && li + 1 == cells.size()
             ? georeg::surfel::register_points_to_surfels(model, *fine_points, acc.T_model_scene, cfg)
-            : georeg::surfel::register_surfels(model, local, acc.T_model_scene, cfg);
+            : georeg::surfel::register_surfels(model, local, acc.T_model_scene, cfg,
+                                               georeg::surfel::Information::kSkip);  // as the grid search
     if (r.iterations > 0) {
       r.iterations += acc.iterations;
       acc = std::move(r);

@@ -115,6 +115,20 @@ Eigen::Vector3d offset_to(const Eigen::Isometry3d& T_init, const Eigen::Vector3d
   return {t.x(), t.y(), dyaw};
 }
 
+surfel::RegistrationConfig grid_search_level_config(const GridSearchConfig& grid, const std::vector<double>& cells,
+                                                   std::size_t level) {
+  surfel::RegistrationConfig cfg = grid.registration;
+  cfg.cell_sizes_m = {cells.at(level)};
+  if (level + 1 < cells.size()) {
+    cfg.lm = grid.coarse_lm;
+    cfg.association.neighbourhood = grid.coarse_neighbourhood;
+    if (grid.coarse_max_scene_surfels > 0) cfg.max_scene_surfels = grid.coarse_max_scene_surfels;
+  } else {
+    cfg.association.plane_ratio = grid.fine_plane_ratio;
+  }
+  return cfg;
+}
+
 RefinementResult refine_local_map(const surfel::SurfelMap& model_surfels, const model::HeightMap& height_map,
                                   const LocalMapInput& local, const GridSearchConfig& grid,
                                   const PlausibilityConfig& plaus, const AcceptanceConfig& acc) {
@@ -158,18 +172,7 @@ RefinementResult refine_local_map(const surfel::SurfelMap& model_surfels, const 
     h.offset = offset_to(local.T_map_local_init, local.center_local, h.T_init);
     h.registration.T_model_scene = h.T_init;
   }
-  const auto level_config = [&](std::size_t li) {
-    surfel::RegistrationConfig cfg = grid.registration;
-    cfg.cell_sizes_m = {cells[li]};
-    if (li + 1 < cells.size()) {
-      cfg.lm = grid.coarse_lm;
-      cfg.association.neighbourhood = grid.coarse_neighbourhood;
-      if (grid.coarse_max_scene_surfels > 0) cfg.max_scene_surfels = grid.coarse_max_scene_surfels;
-    } else {
-      cfg.association.plane_ratio = grid.fine_plane_ratio;
-    }
-    return cfg;
-  };
+  const auto level_config = [&](std::size_t li) { return grid_search_level_config(grid, cells, li); };
   for (std::size_t li = 0; li < cells.size(); ++li) {
     const bool finest = li + 1 == cells.size();
     const Stopwatch level_watch;

@@ -213,6 +213,12 @@ std::vector<Eigen::Vector3d> grid_offsets(const GridSearchConfig& config, bool s
 Eigen::Isometry3d apply_offset(const Eigen::Isometry3d& T_map_local_init, const Eigen::Vector3d& center_local,
                                const Eigen::Vector3d& offset);
 
+/// The registration of one grid-search level `level` of `cells` (coarse →
+/// fine): coarse levels with coarse_lm, coarse_neighbourhood and
+/// coarse_max_scene_surfels, the finest with registration.lm and fine_plane_ratio.
+surfel::RegistrationConfig grid_search_level_config(const GridSearchConfig& grid, const std::vector<double>& cells,
+                                                   std::size_t level);
+
 /// The whole refinement of one local map. Hypotheses run in parallel (TBB).
 RefinementResult refine_local_map(const surfel::SurfelMap& model_surfels, const model::HeightMap& height_map,
                                   const LocalMapInput& local, const GridSearchConfig& grid,
