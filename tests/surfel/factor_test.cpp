@@ -112,12 +112,17 @@ Surfel make_surfel(const Eigen::Vector3d& mean, const Eigen::Matrix3d& cov) {
   return s;
 }
 
-// Model: a 1 m-grid map with hand-made surfels; check responsibilities.
-TEST(Association, SoftResponsibilitiesAreTheNormalisedGaussianLikelihoods) {
+// An empty model map of one 1 m level (surfels from 3 points).
+SurfelMap one_metre_map() {
   SurfelMapConfig cfg;
   cfg.cell_sizes_m = {1.0};
   cfg.min_points = 3;
-  SurfelMap model(cfg);
+  return SurfelMap(cfg);
+}
+
+// Model: a 1 m-grid map with hand-made surfels; check responsibilities.
+TEST(Association, SoftResponsibilitiesAreTheNormalisedGaussianLikelihoods) {
+  SurfelMap model = one_metre_map();
   // Two clusters of points → two surfels in cells (0,0,0) and (1,0,0).
   std::mt19937 rng(4);
   std::normal_distribution<double> N(0.0, 0.05);
@@ -162,10 +167,7 @@ TEST(Association, HardPicksTheMostLikelyCandidateOfAllNeighbours) {
   // Many overlapping candidates of different shapes: the hard association must
   // be the argmax of log N(r; 0, C) over SurfelMap::neighbours, with W = C^-1
   // (plane_ratio > 0: n n^T / n^T C n for a planar winner), for any pose.
-  SurfelMapConfig cfg;
-  cfg.cell_sizes_m = {1.0};
-  cfg.min_points = 3;
-  SurfelMap model(cfg);
+  SurfelMap model = one_metre_map();
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> U(0.0, 4.0);
   std::normal_distribution<double> N(0.0, 1.0);
