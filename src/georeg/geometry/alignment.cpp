@@ -226,7 +226,10 @@ Alignment align_robust(AlignmentModel model, Points src, Points dst, std::span<c
     std::size_t best_count = 0;
     double best_cost = std::numeric_limits<double>::infinity();
     const double thr2 = rc.inlier_threshold_m * rc.inlier_threshold_m;
-    std::vector<double> w_subset(src.size(), 0.0);
+    // A minimal subset is fitted on its own pairs, in index order: the same
+    // sums as weights 1 on them and 0 elsewhere, without a pass over all pairs.
+    const std::vector<double> w_subset(min_pairs, 1.0);
+    std::vector<Eigen::Vector3d> src_subset(min_pairs), dst_subset(min_pairs);
     std::vector<double> best_inliers;
     for (int trial = 0; trial < rc.consensus_trials; ++trial) {
       std::vector<std::size_t> subset;
@@ -234,11 +237,15 @@ Alignment align_robust(AlignmentModel model, Points src, Points dst, std::span<c
         const std::size_t k = usable[pick(rng)];
         if (std::find(subset.begin(), subset.end(), k) == subset.end()) subset.push_back(k);
       }
-      std::fill(w_subset.begin(), w_subset.end(), 0.0);
-      for (std::size_t k : subset) w_subset[k] = 1.0;
+      std::sort(subset.begin(), subset.end());
+      for (std::size_t i = 0; i < min_pairs; ++i) {
+        src_subset[i] = src[subset[i]];
+        dst_subset[i] = dst[subset[i]];
+      }
       Alignment h;
       try {
-        h = fit(w_subset);
+        h = model == AlignmentModel::kSE3 ? umeyama_core(src_subset, dst_subset, w_subset, config, source)
+                                          : yaw_xy_core(src_subset, dst_subset, w_subset, config, source);
       } catch (const InputError&) {
         continue;  // degenerate minimal subset
       }

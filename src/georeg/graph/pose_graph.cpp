@@ -409,11 +409,13 @@ GraphResult solve(const GraphInput& input, const GraphConfig& config, std::span<
   const double cpu0 = process_cpu_seconds();
   GraphResult res;
   GraphState state = initial_state(input, config);
+  const double t_state = watch.seconds();
   const ceres::Solver::Options options = solver_options(config.solver);
 
   // [P] III-E anchor initialisation.
   const geometry::SE3d fallback = input.T_a_initial.value_or(geometry::SE3d());
   res.anchor_init = initialize_anchor(state.spline, input.refined, input.gnss, config, fallback);
+  const double t_anchor = watch.seconds();
   state.set_T_a(res.anchor_init.T_a);
   res.georeferenced = res.anchor_init.source != AnchorSource::kNone;
   if (!res.georeferenced)
@@ -425,7 +427,8 @@ GraphResult solve(const GraphInput& input, const GraphConfig& config, std::span<
                            "initial yaw");
 
   GnssGate gate = gate_gnss(state.spline, state.T_a(), input.gnss, config.gnss.gate_m);
-  spdlog::debug("graph: initial state, anchor and gate in {:.3f} s", watch.seconds());
+  spdlog::debug("graph: initial state {:.3f} s, anchor {:.3f} s, gate {:.3f} s", t_state, t_anchor - t_state,
+                watch.seconds() - t_anchor);
   GraphProblem gp;
   for (int pass = 0;; ++pass) {
     const Stopwatch pass_watch;
