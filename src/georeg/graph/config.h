@@ -131,7 +131,11 @@ void describe(V& v, LoopConfig& c) {
 struct SolverConfig {
   int max_iterations = 50;
   int threads = 2;
-  double function_tolerance = 1e-6;  ///< relative cost change; 1e-6 stops at ~mm changes on flights
+  /// Relative cost change that ends the solve. Campus 166 s: 1e-5 instead of
+  /// 1e-6 saves the last LM iteration of each mode (raw 0.50 → 0.42 s, refined
+  /// 0.48 → 0.39 s) and moves the trajectories by ≤ 6.2 mm (raw GNSS, whose
+  /// error is ~2 m) and ≤ 1.0 mm (refined).
+  double function_tolerance = 1e-5;
   double gradient_tolerance = 1e-10;
   double parameter_tolerance = 1e-10;
   std::string linear_solver = "sparse_normal_cholesky";  ///< or "sparse_schur", "dense_qr"
