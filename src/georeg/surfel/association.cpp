@@ -144,8 +144,8 @@ std::vector<Association> associate(const std::vector<Surfel>& scene, const Surfe
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, n_chunks, 1),
       [&](const tbb::blocked_range<std::size_t>& r) {
-        std::vector<Candidate> cand;
-        cand.reserve(27);
+        std::vector<Candidate> cand;  // soft association only
+        if (cfg.type != AssociationType::kHard) cand.reserve(27);
         for (std::size_t c = r.begin(); c != r.end(); ++c) {
           auto& out = parts[c];
           const std::size_t end = std::min(scene.size(), (c + 1) * kChunk);

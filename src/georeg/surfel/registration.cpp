@@ -43,24 +43,20 @@ std::vector<LevelPair> level_pairs(const SurfelMap& model, const RegistrationCon
 }
 
 /// Information of `scene` at T on level pair p: from `associations` (the last
-/// set of the optimisation, with its cost Hessian H) or, when null, from
-/// every scene surfel associated at T.
+/// set of the optimisation) and its cost Hessian H, or, when they are null,
+/// from every scene surfel associated at T (the D2D Hessian formed only when
+/// it is the information asked for).
 Matrix6d information_at(const SurfelMap& model, const LevelPair& p, const std::vector<Surfel>& scene,
                         const Eigen::Isometry3d& T, const RegistrationConfig& cfg, bool scene_has_shape,
                         const std::vector<Association>* associations, const Matrix6d* H) {
-  std::vector<Association> own;
-  Matrix6d own_H;
-  if (associations == nullptr) {
-    own = associate(scene, model, p.model, T, cfg.association);
-    own_H = linearize(scene, model.surfels(p.model), own, T, cfg.kernel).H;
-    associations = &own;
-    H = &own_H;
-  }
-  return cfg.geometric_information
-             ? geometric_information(scene, model.surfels(p.model), *associations, T, cfg.kernel,
-                                     cfg.information_normal_ratio, cfg.information_max_normal_angle_deg * kDegToRad,
-                                     scene_has_shape)
-             : *H;
+  const auto& ms = model.surfels(p.model);
+  const auto geometric = [&](const std::vector<Association>& a) {
+    return geometric_information(scene, ms, a, T, cfg.kernel, cfg.information_normal_ratio,
+                                 cfg.information_max_normal_angle_deg * kDegToRad, scene_has_shape);
+  };
+  if (associations != nullptr) return cfg.geometric_information ? geometric(*associations) : *H;
+  const std::vector<Association> own = associate(scene, model, p.model, T, cfg.association);
+  return cfg.geometric_information ? geometric(own) : linearize(scene, ms, own, T, cfg.kernel).H;
 }
 
 template <class SceneOf>
@@ -136,7 +132,7 @@ Matrix6d registration_information(const SurfelMap& model, const SurfelMap& scene
   const auto pairs = level_pairs(model, cfg, [&](double c) { return find_level(scene, c); });
   if (pairs.empty()) return Matrix6d::Zero();
   return information_at(model, pairs.back(), scene.surfels(pairs.back().scene), T_model_scene, cfg, true, nullptr,
-                        nullptr);
+                        nullptr);  // every scene surfel associated at T
 }
 
 RegistrationResult register_points_to_surfels(const SurfelMap& model,
