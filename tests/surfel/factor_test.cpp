@@ -166,7 +166,8 @@ TEST(Association, SoftResponsibilitiesAreTheNormalisedGaussianLikelihoods) {
 TEST(Association, HardPicksTheMostLikelyCandidateOfAllNeighbours) {
   // Many overlapping candidates of different shapes: the hard association must
   // be the argmax of log N(r; 0, C) over SurfelMap::neighbours, with W = C^-1
-  // (plane_ratio > 0: n n^T / n^T C n for a planar winner), for any pose.
+  // (plane_ratio > 0: n n^T / n^T C n for a planar winner), for any pose; with
+  // model_sigma_m, C includes sigma^2 n_m n_m^T.
   SurfelMap model = one_metre_map();
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> U(0.0, 4.0);
@@ -183,9 +184,15 @@ TEST(Association, HardPicksTheMostLikelyCandidateOfAllNeighbours) {
     scene.push_back(make_surfel({U(rng), U(rng), 0.3 * U(rng)}, A * A.transpose() + 1e-3 * Eigen::Matrix3d::Identity()));
   }
   const Eigen::Isometry3d T = Eigen::Translation3d(0.05, -0.03, 0.02) * Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ());
-  for (double plane_ratio : {0.0, 0.1}) {
+  for (const auto& setting : {std::pair{0.0, 0.0}, std::pair{0.1, 0.0}, std::pair{0.0, 0.2}, std::pair{0.1, 0.2}}) {
+    const double plane_ratio = setting.first, model_sigma = setting.second;
     AssociationConfig ac = hard_nearest_cells();
     ac.plane_ratio = plane_ratio;
+    ac.model_sigma_m = model_sigma;
+    const auto combined = [&](const Surfel& m, const Surfel& s) {
+      return Eigen::Matrix3d(m.cov_reg + T.linear() * s.cov_reg * T.linear().transpose() +
+                             model_sigma * model_sigma * m.normal * m.normal.transpose());
+    };
     const auto hard = associate(scene, model, 0, T, ac);
     std::size_t checked = 0;
     for (const auto& a : hard) {
@@ -197,7 +204,7 @@ TEST(Association, HardPicksTheMostLikelyCandidateOfAllNeighbours) {
       std::uint32_t arg = 0;
       for (std::uint32_t mi : nb) {
         const Surfel& m = model.surfels(0)[mi];
-        const Eigen::Matrix3d C = m.cov_reg + T.linear() * s.cov_reg * T.linear().transpose();
+        const Eigen::Matrix3d C = combined(m, s);
         const Eigen::Vector3d r = q - m.mean;
         const double l = -0.5 * r.dot(C.inverse() * r) - 0.5 * std::log(C.determinant());
         if (l > best) {
@@ -207,7 +214,7 @@ TEST(Association, HardPicksTheMostLikelyCandidateOfAllNeighbours) {
       }
       ASSERT_EQ(a.model, arg) << "scene surfel " << a.scene;
       const Surfel& m = model.surfels(0)[arg];
-      const Eigen::Matrix3d C = m.cov_reg + T.linear() * s.cov_reg * T.linear().transpose();
+      const Eigen::Matrix3d C = combined(m, s);
       const bool planar = plane_ratio > 0.0 && m.eigenvalues(0) <= plane_ratio * m.eigenvalues(1);
       const Eigen::Matrix3d W =
           planar ? Eigen::Matrix3d(m.normal * m.normal.transpose() / m.normal.dot(C * m.normal)) : C.inverse();
@@ -323,7 +330,7 @@ TEST(Config, DescribeListsEveryTunable) {
   const std::vector<std::string> expected = {
       "cell_sizes_m", "min_points", "min_sigma_rel", "min_eigen_ratio",
       "association.type", "association.neighbourhood", "association.min_responsibility",
-      "association.plane_ratio",
+      "association.plane_ratio", "association.model_sigma_m",
       "kernel.type", "kernel.scale",
       "lm.max_iterations", "lm.max_lambda_tries", "lm.initial_lambda", "lm.lambda_up",
       "lm.lambda_down", "lm.step_tolerance_translation", "lm.step_tolerance_rotation_rad_per_m",

@@ -141,6 +141,37 @@ TEST(Registration, RobustToClutterThatIsNotInTheModel) {
   expect_recovered(r, T_true, 0.02, 0.1);
 }
 
+// Two facades facing +x, the larger one 0.2 m off its model plane, the other
+// 0.1 m the other way (world ≠ model, [P] III-A's coarse LoD2): the
+// area-weighted least-squares pose is x = (2·(−0.2) + 1·0.1) / 3 = −0.1 m. With
+// the model's own accuracy in the pair covariance (model_sigma_m) the kernel
+// keeps both facades and the pose lands near that mean; without it a 0.1 m
+// facade error is ~5σ of the surfels' thickness and the Cauchy kernel follows
+// the larger facade alone.
+TEST(Registration, ModelAccuracyAveragesFacadesThatAreOffTheirModelPlanes) {
+  const auto facades = [](double dx_big, double dx_small) {
+    return std::vector<Rect>{
+        {{-20, -20, 0}, {40, 0, 0}, {0, 40, 0}},                    // ground
+        {{dx_big, -10, 0}, {0, 20, 0}, {0, 0, 8}},                  // facade 1 (160 m², normal x)
+        {{15 + dx_small, -5, 0}, {0, 10, 0}, {0, 0, 8}},            // facade 2 (80 m², normal x)
+        {{-20, -15, 0}, {40, 0, 0}, {0, 0, 8}},                     // walls fixing y
+        {{-20, 15, 0}, {40, 0, 0}, {0, 0, 8}}};
+  };
+  const auto model_rects = facades(0.0, 0.0), scene_rects = facades(0.2, -0.1);
+  const Fixture f = make_fixture(model_rects, Eigen::Isometry3d::Identity(), 0.0, &scene_rects);
+  RegistrationConfig cfg;
+  const auto plain = register_surfels(f.model, f.scene, Eigen::Isometry3d::Identity(), cfg);
+  cfg.association.model_sigma_m = 0.2;
+  const auto with_accuracy = register_surfels(f.model, f.scene, Eigen::Isometry3d::Identity(), cfg);
+  ASSERT_TRUE(plain.converged);
+  ASSERT_TRUE(with_accuracy.converged);
+  const double x_plain = plain.T_model_scene.translation().x();
+  const double x_mean = with_accuracy.T_model_scene.translation().x();
+  EXPECT_NEAR(x_mean, -0.1, 0.03);
+  EXPECT_LT(x_plain, -0.16);  // the larger facade's −0.2 m
+  EXPECT_NEAR(with_accuracy.T_model_scene.translation().y(), 0.0, 0.01);
+}
+
 TEST(Registration, IsDeterministic) {
   const auto T_true = make_pose({0.2, -0.1, 0.1}, 0.5, 0.0, -2.0);
   const Fixture f = make_fixture(city_block(12.0), T_true);

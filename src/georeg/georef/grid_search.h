@@ -48,10 +48,19 @@ inline surfel::LevenbergMarquardtConfig grid_search_default_coarse_lm() {
 /// 1000 scene surfels per level (of ~8 600 at 1 m on campus): one registration
 /// 38 → 10 ms, the same basin (83 % of 60 trials) and the same canyon
 /// acceptance (20 of 23, 0 false accepts).
+///
+/// The model's facades are taken as accurate to σ = 0.2 m along their normals
+/// (surfel::AssociationConfig::model_sigma_m; LoD2 footprints come from the
+/// cadastre, the simulator offsets each facade by ±0.1–0.3 m): with 0 the
+/// Cauchy kernel treats a facade 0.2 m off as an outlier and the pose follows
+/// the best-supported facades. Accepted RMSE 0.240 → 0.156 m (campus, 26/26)
+/// and 0.247 → 0.146 m (canyon, 19 instead of 20 of 23), 0 false accepts;
+/// 0.1 / 0.25 / 0.4 m: 0.172 / 0.163 / 0.194 m on campus (docs/georef_sensitivity.md).
 inline surfel::RegistrationConfig grid_search_default_registration() {
   surfel::RegistrationConfig c;
   c.max_scene_surfels = 1000;
   c.association = surfel::hard_nearest_cells();
+  c.association.model_sigma_m = 0.2;
   return c;
 }
 

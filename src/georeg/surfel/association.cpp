@@ -26,6 +26,7 @@ void associate_one_hard(std::uint32_t si, const Surfel& s, const SurfelMap& mode
   const Eigen::Vector3d q = T * s.mean;
   const Eigen::Matrix3d R = T.linear();
   const Eigen::Matrix3d RSR = R * s.cov_reg * R.transpose();
+  const double model_var = cfg.model_sigma_m * cfg.model_sigma_m;  // σ_model² along n_m
   const auto& ms = model.surfels(level);
   std::uint32_t nb[kMaxNeighbours];
   const std::size_t n_nb = model.neighbours(level, q, cfg.neighbourhood, nb);
@@ -40,7 +41,8 @@ void associate_one_hard(std::uint32_t si, const Surfel& s, const SurfelMap& mode
   for (std::size_t k = 0; k < n_nb; ++k) {
     const std::uint32_t mi = nb[k];
     const Surfel& m = ms[mi];
-    const Eigen::Matrix3d C = m.cov_reg + RSR;
+    Eigen::Matrix3d C = m.cov_reg + RSR;
+    if (model_var > 0.0) C.noalias() += model_var * m.normal * m.normal.transpose();
     const double a00 = C(1, 1) * C(2, 2) - C(1, 2) * C(1, 2);
     const double a01 = C(0, 2) * C(1, 2) - C(0, 1) * C(2, 2);
     const double a02 = C(0, 1) * C(1, 2) - C(0, 2) * C(1, 1);
@@ -87,6 +89,7 @@ void associate_one(std::uint32_t si, const Surfel& s, const SurfelMap& model, st
   const Eigen::Vector3d q = T * s.mean;
   const Eigen::Matrix3d R = T.linear();
   const Eigen::Matrix3d RSR = R * s.cov_reg * R.transpose();
+  const double model_var = cfg.model_sigma_m * cfg.model_sigma_m;  // σ_model² along n_m
   const auto& ms = model.surfels(level);
   cand.clear();
   std::uint32_t nb[kMaxNeighbours];
@@ -95,7 +98,8 @@ void associate_one(std::uint32_t si, const Surfel& s, const SurfelMap& model, st
   for (std::size_t k = 0; k < n_nb; ++k) {
     const std::uint32_t mi = nb[k];
     const Surfel& m = ms[mi];
-    const Eigen::Matrix3d C = m.cov_reg + RSR;
+    Eigen::Matrix3d C = m.cov_reg + RSR;
+    if (model_var > 0.0) C.noalias() += model_var * m.normal * m.normal.transpose();
     // Closed-form 3×3 inverse (C is SPD: both covariances are regularised).
     const double det = C.determinant();
     if (!(det > 0.0)) continue;

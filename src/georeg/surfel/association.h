@@ -6,7 +6,7 @@
 // (or, with Neighbourhood::kCells8, the 2×2×2 block of cells nearest to T·μ_s).
 //   soft (default, MARS / Droeschel & Behnke GMM): every candidate with its
 //     responsibility w_j = N(r_j; 0, C_j) / Σ_k N(r_k; 0, C_k),
-//     r_j = T·μ_s − μ_j, C_j = Σ_j + R Σ_s Rᵀ (E-step of an EM over a Gaussian
+//     r_j = T·μ_s − μ_j, C_j = Σ_j + R Σ_s Rᵀ [+ σ_model² n_j n_jᵀ] (E-step of an EM over a Gaussian
 //     mixture); candidates with w_j < min_responsibility are dropped.
 //   hard: only the candidate of largest likelihood N(r_j; 0, C_j), w = 1.
 // Scene surfels without candidates produce no association.
@@ -37,6 +37,13 @@ struct AssociationConfig {
   /// the factor weight is W = n nᵀ / (nᵀ C n) (normal distance only) instead of
   /// C⁻¹; the responsibilities still use C. 0 = off (plain D2D).
   double plane_ratio = 0.0;
+  /// Position accuracy of the model surfaces along their normals [m]: C gains
+  /// σ² n_m n_mᵀ (n_m the model surfel's normal). A georeferenced model's
+  /// facades sit decimetres off the real walls (LoD2 from cadastre footprints;
+  /// the simulator's ±0.1–0.3 m); without this term a facade 0.2 m off is
+  /// ~8σ away and the robust kernel fits the best-supported facades instead of
+  /// the mean of all. 0 = off (scene-to-scene registration: odometry, d_r).
+  double model_sigma_m = 0.0;
 };
 
 /// Hard association with the most likely of the 2×2×2 nearest model cells:
@@ -64,6 +71,11 @@ void describe(V& v, AssociationConfig& c) {
           "point-to-plane weighting of planar model surfels (lambda0 <= ratio * lambda1): only the "
           "normal distance counts (the in-plane offset of two cell means is a sampling artefact); 0 = D2D")
       .range(0.0, 1.0);
+  v.field("model_sigma_m", c.model_sigma_m,
+          "position accuracy of the model surfaces along their normals [m]: added (squared) to the pair "
+          "covariance along the model surfel's normal, so that decimetre facade errors are not treated as "
+          "outliers by the robust kernel; 0 = off (scene-to-scene)")
+      .range(0.0, 100.0);
 }
 
 /// One scene-surfel ↔ model-surfel pair.
