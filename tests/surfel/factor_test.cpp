@@ -335,6 +335,8 @@ TEST(Config, DescribeListsEveryTunable) {
       "lm.max_iterations", "lm.max_lambda_tries", "lm.initial_lambda", "lm.lambda_up",
       "lm.lambda_down", "lm.step_tolerance_translation", "lm.step_tolerance_rotation_rad_per_m",
       "lm.min_relative_cost_change",
+      "plane_balance.exponent", "plane_balance.normal_bin_deg", "plane_balance.offset_bin_m",
+      "plane_balance.planar_ratio",
       "cell_sizes_m", "min_associations", "max_scene_surfels", "point_sigma_m", "geometric_information",
       "information_normal_ratio", "information_max_normal_angle_deg"};
   EXPECT_EQ(v.names, expected);

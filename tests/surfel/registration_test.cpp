@@ -170,6 +170,23 @@ TEST(Registration, ModelAccuracyAveragesFacadesThatAreOffTheirModelPlanes) {
   EXPECT_NEAR(x_mean, -0.1, 0.03);
   EXPECT_LT(x_plain, -0.16);  // the larger facade's −0.2 m
   EXPECT_NEAR(with_accuracy.T_model_scene.translation().y(), 0.0, 0.01);
+  // Point-to-plane weights, then plane balancing (alpha = 1): both facades
+  // count the same whatever their area, so the pose is their plain mean,
+  // (−0.2 + 0.1) / 2 = −0.05 m instead of the area-weighted −0.1 m; the
+  // information matrix is that of the pairs as associated (same scale).
+  cfg.association.plane_ratio = 0.1;
+  const auto unbalanced = register_surfels(f.model, f.scene, Eigen::Isometry3d::Identity(), cfg);
+  cfg.plane_balance.exponent = 1.0;
+  const auto balanced = register_surfels(f.model, f.scene, Eigen::Isometry3d::Identity(), cfg);
+  ASSERT_TRUE(unbalanced.converged);
+  ASSERT_TRUE(balanced.converged);
+  const double x_unbalanced = unbalanced.T_model_scene.translation().x();
+  const double x_balanced = balanced.T_model_scene.translation().x();
+  EXPECT_NEAR(x_unbalanced, -0.1, 0.03);
+  EXPECT_NEAR(x_balanced, -0.05, 0.025);
+  EXPECT_LT(std::abs(x_balanced + 0.05), std::abs(x_unbalanced + 0.05) - 0.01);
+  EXPECT_NEAR(balanced.T_model_scene.translation().y(), 0.0, 0.03);
+  EXPECT_NEAR(balanced.information.trace() / unbalanced.information.trace(), 1.0, 0.05);
 }
 
 TEST(Registration, IsDeterministic) {

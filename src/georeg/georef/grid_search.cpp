@@ -129,6 +129,25 @@ surfel::RegistrationConfig grid_search_level_config(const GridSearchConfig& grid
   return cfg;
 }
 
+Eigen::Isometry3d polish_pose(const surfel::SurfelMap& model_surfels, const surfel::SurfelMap& local_surfels,
+                              const Eigen::Isometry3d& T_min, const GridSearchConfig& grid,
+                              const std::vector<double>& cells) {
+  if (!(grid.polish_plane_balance > 0.0) || cells.empty()) return T_min;
+  surfel::RegistrationConfig cfg = grid_search_level_config(grid, cells, cells.size() - 1);
+  cfg.association.plane_ratio = grid.polish_plane_ratio;
+  cfg.plane_balance.exponent = grid.polish_plane_balance;
+  cfg.max_scene_surfels = grid.polish_max_scene_surfels;
+  const surfel::RegistrationResult r =
+      surfel::register_surfels(model_surfels, local_surfels, T_min, cfg, surfel::Information::kSkip);
+  const double shift = (r.T_model_scene.translation() - T_min.translation()).norm();
+  if (!r.converged || !(shift <= grid.polish_max_shift_m)) {
+    spdlog::debug("grid search: polish discarded (converged {}, shift {:.3f} m)", r.converged, shift);
+    return T_min;
+  }
+  spdlog::trace("grid search: polish moved the pose {:.3f} m", shift);
+  return r.T_model_scene;
+}
+
 RefinementResult refine_local_map(const surfel::SurfelMap& model_surfels, const model::HeightMap& height_map,
                                   const LocalMapInput& local, const GridSearchConfig& grid,
                                   const PlausibilityConfig& plaus, const AcceptanceConfig& acc) {
@@ -257,7 +276,7 @@ RefinementResult refine_local_map(const surfel::SurfelMap& model_surfels, const 
                                          level_config(li));
     break;
   }
-  out.T_ref = best.registration.T_model_scene;
+  out.T_ref = polish_pose(model_surfels, *local.surfels, best.registration.T_model_scene, grid, cells);
   out.score = best.plausibility.s_W;
   out.information = best.registration.information;
   out.n_unique = unique.size();

@@ -90,6 +90,18 @@ struct GridSearchConfig {
   /// Finest level: point-to-plane weighting of planar model surfels
   /// (surfel::AssociationConfig::plane_ratio; 0 = D2D as on the coarse levels).
   double fine_plane_ratio = 0.0;
+  /// Polish of the kept pose (beyond [P]): after s_W has picked the best
+  /// minimum, one more finest-level registration from it in which every model
+  /// plane counts about the same (surfel::PlaneBalanceConfig::exponent α) and
+  /// planar model surfels weigh only the normal distance (plane ratio), so the
+  /// pose averages the facades' own errors instead of following the largest
+  /// (plane_balance.h). s_W, κ and the information stay those of the minimum
+  /// (acceptance is unchanged); a polish that does not converge or moves the
+  /// pose more than polish_max_shift_m keeps the minimum. α = 0: no polish.
+  double polish_plane_balance = 0.75;
+  double polish_plane_ratio = 0.1;
+  double polish_max_shift_m = 0.5;
+  int polish_max_scene_surfels = 0;  ///< scene surfels of the polish (0 = all of the finest level)
   /// Scene surfels registered per coarse level (0 = registration.max_scene_surfels).
   /// The coarse levels only bring a hypothesis into the finest level's basin:
   /// on the campus / canyon flights 500 (of ~900 at 4 m, ~3 000 at 2 m) gives
@@ -131,6 +143,17 @@ void describe(V& v, GridSearchConfig& c) {
   v.field("fine_plane_ratio", c.fine_plane_ratio,
           "finest level: only the normal distance to planar model surfels (lambda0 <= ratio * lambda1) "
           "counts; 0 = D2D").range(0.0, 1.0);
+  v.field("polish_plane_balance", c.polish_plane_balance,
+          "polish of the kept pose: plane balancing exponent alpha of one more finest-level registration (pairs of "
+          "one model plane scaled by (mean plane weight / its weight)^alpha; 0 = no polish); s_W, kappa and the "
+          "information stay those of the minimum").range(0.0, 2.0);
+  v.field("polish_plane_ratio", c.polish_plane_ratio,
+          "polish: only the normal distance to planar model surfels (lambda0 <= ratio * lambda1) counts (0 = D2D)")
+      .range(0.0, 1.0);
+  v.field("polish_max_scene_surfels", c.polish_max_scene_surfels,
+          "polish: register at most this many scene surfels (even stride; 0 = all)").range(0, 1000000000);
+  v.field("polish_max_shift_m", c.polish_max_shift_m,
+          "polish: a result farther than this from the minimum is discarded [m]").range(0.0, 100.0);
   v.field("coarse_max_scene_surfels", c.coarse_max_scene_surfels,
           "scene surfels registered per coarse level (even stride; 0 = registration.max_scene_surfels)")
       .range(0, 1000000000);
@@ -227,6 +250,13 @@ Eigen::Isometry3d apply_offset(const Eigen::Isometry3d& T_map_local_init, const 
 /// coarse_max_scene_surfels, the finest with registration.lm and fine_plane_ratio.
 surfel::RegistrationConfig grid_search_level_config(const GridSearchConfig& grid, const std::vector<double>& cells,
                                                    std::size_t level);
+
+/// The polish of the kept minimum T_min (GridSearchConfig::polish_plane_balance):
+/// its finest-level registration again with plane balancing and point-to-plane
+/// weights; T_min itself when off, not converged or moved beyond polish_max_shift_m.
+Eigen::Isometry3d polish_pose(const surfel::SurfelMap& model_surfels, const surfel::SurfelMap& local_surfels,
+                              const Eigen::Isometry3d& T_min, const GridSearchConfig& grid,
+                              const std::vector<double>& cells);
 
 /// The whole refinement of one local map. Hypotheses run in parallel (TBB).
 RefinementResult refine_local_map(const surfel::SurfelMap& model_surfels, const model::HeightMap& height_map,

@@ -5,6 +5,7 @@ georeg_module(surfel
     robust_kernel.cpp
     association.cpp
     reduction.cpp
+    plane_balance.cpp
     optimizer.cpp
     result.cpp
     registration.cpp

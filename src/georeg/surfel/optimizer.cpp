@@ -16,12 +16,14 @@ LevelOptimization optimize_level(const std::vector<Surfel>& scene, const SurfelM
                                  std::size_t level, const Eigen::Isometry3d& T_init,
                                  const AssociationConfig& acfg, const RobustKernelConfig& kernel,
                                  const LevenbergMarquardtConfig& lm,
-                                 std::size_t min_associations) {
+                                 std::size_t min_associations, const PlaneBalanceConfig& balance) {
   LevelOptimization out;
   out.T_model_scene = T_init;
   const auto& ms = model.surfels(level);
   double lambda = -1.0;
-  std::vector<Association> assoc;
+  std::vector<Association> assoc;     // as associated: H and final_associations (the information)
+  std::vector<Association> balanced;  // the LM's pairs: plane-balanced weights (plane_balance.h)
+  const bool balancing = balance.exponent > 0.0;
   // H at the final pose from the last association set (the last step is tiny
   // at convergence, so no fresh association is needed).
   auto finish = [&](bool converged) {
@@ -42,7 +44,12 @@ LevelOptimization optimize_level(const std::vector<Surfel>& scene, const SurfelM
     }
     assoc = std::move(next);
     out.associations = assoc.size();
-    const LinearSystem sys = linearize(scene, ms, assoc, out.T_model_scene, kernel);
+    if (balancing) {
+      balanced = assoc;
+      balance_planes(balanced, ms, balance);
+    }
+    const std::vector<Association>& pairs = balancing ? balanced : assoc;
+    const LinearSystem sys = linearize(scene, ms, pairs, out.T_model_scene, kernel);
     out.cost = sys.cost;
     const Vector6d diag = sys.H.diagonal();
     const double max_diag = diag.maxCoeff();
@@ -62,7 +69,7 @@ LevelOptimization optimize_level(const std::vector<Surfel>& scene, const SurfelM
         continue;
       }
       const Eigen::Isometry3d T_try = retract(out.T_model_scene, delta);
-      new_cost = evaluate_cost(scene, ms, assoc, T_try, kernel);
+      new_cost = evaluate_cost(scene, ms, pairs, T_try, kernel);
       if (new_cost <= sys.cost) {
         out.T_model_scene = T_try;
         out.cost = new_cost;

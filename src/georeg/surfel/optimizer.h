@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "georeg/surfel/association.h"
+#include "georeg/surfel/plane_balance.h"
 #include "georeg/surfel/robust_kernel.h"
 #include "georeg/surfel/surfel_map.h"
 #include "georeg/surfel/types.h"
@@ -67,6 +68,7 @@ LevelOptimization optimize_level(const std::vector<Surfel>& scene, const SurfelM
                                  std::size_t model_level, const Eigen::Isometry3d& T_init,
                                  const AssociationConfig& association,
                                  const RobustKernelConfig& kernel,
-                                 const LevenbergMarquardtConfig& lm, std::size_t min_associations);
+                                 const LevenbergMarquardtConfig& lm, std::size_t min_associations,
+                                 const PlaneBalanceConfig& balance = {});
 
 }  // namespace georeg::surfel

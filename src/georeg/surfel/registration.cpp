@@ -82,7 +82,7 @@ RegistrationResult run(const SurfelMap& model, const std::vector<LevelPair>& pai
     }
     const auto& scene = subsample ? strided : all;
     LevelOptimization lo = optimize_level(scene, model, pairs[i].model, res.T_model_scene,
-                                                cfg.association, cfg.kernel, cfg.lm, min_assoc);
+                                                cfg.association, cfg.kernel, cfg.lm, min_assoc, cfg.plane_balance);
     LevelResult lr;
     lr.cell_size_m = pairs[i].cell;
     lr.scene_surfels = scene.size();

@@ -25,6 +25,9 @@ struct RegistrationConfig {
   AssociationConfig association;
   RobustKernelConfig kernel;
   LevenbergMarquardtConfig lm;
+  /// Plane balancing of the LM's pairs (plane_balance.h; off by default). The
+  /// information matrix is computed from the pairs as associated.
+  PlaneBalanceConfig plane_balance;
   /// Cell sizes to use, coarse → fine; empty = every level the two maps share.
   std::vector<double> cell_sizes_m;
   /// A level with fewer associations is skipped (does not move T).
@@ -49,6 +52,8 @@ void describe(V& v, RegistrationConfig& c) {
   v.section("association", c.association, "scene-model surfel association");
   v.section("kernel", c.kernel, "robust kernel");
   v.section("lm", c.lm, "Levenberg-Marquardt per level");
+  v.section("plane_balance", c.plane_balance,
+            "plane balancing of the pose estimate: every model plane counts about the same (off by default)");
   v.field("cell_sizes_m", c.cell_sizes_m,
           "levels (cell sizes [m]) to register on, coarse to fine; empty = all shared levels");
   v.field("min_associations", c.min_associations,
