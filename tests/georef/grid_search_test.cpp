@@ -24,10 +24,12 @@ struct Fixture {
   Eigen::Isometry3d T_map_local_true = Eigen::Isometry3d::Identity();
 };
 
-void build(const Scene& s, Fixture& f, const Eigen::Vector3d& init_error) {
-  for (const auto& p : s.samples(0.15)) f.model.add(p);
+// The model is `s` (or `model_scene`: a model whose walls are off the world's).
+void build(const Scene& s, Fixture& f, const Eigen::Vector3d& init_error, const Scene* model_scene = nullptr) {
+  const Scene& m = model_scene ? *model_scene : s;
+  for (const auto& p : m.samples(0.15)) f.model.add(p);
   f.model.finalize();
-  f.hmap = rasterize(s);
+  f.hmap = rasterize(m);
   // Local frame: rotated by 20 deg and shifted (like an odometry frame).
   f.T_map_local_true.linear() = georef::rot_z(20.0 * M_PI / 180.0);
   f.T_map_local_true.translation() = Vector3d(3.0, -2.0, 0.5);
@@ -190,4 +192,44 @@ TEST(GridSearch, RankingOnASubsampleKeepsTheBestOfTheFullScores) {
   EXPECT_GT(r.information.trace(), 0.0);
   EXPECT_TRUE(r.information.isApprox(full.information, 1e-9));
   for (std::size_t i = 1; i < r.hypotheses.size(); ++i) EXPECT_EQ(r.hypotheses[i].registration.information.trace(), 0.0);
+}
+
+// The polish of the kept minimum (GridSearchConfig::polish_plane_balance)
+// moves only T_ref: s_W, both κ and the information are the minimum's, so
+// the acceptance is decided at the minimum; with the polish off T_ref is the minimum.
+TEST(GridSearch, PolishMovesOnlyTheReportedPoseNotTheAcceptance) {
+  Scene s, model;
+  s.boxes = {{8, 16, -10, 4, 10}, {-18, -9, 5, 15, 14}, {-6, 2, -20, -12, 7}};
+  // The model's buildings 0.1–0.3 m off the world's (LoD2), so the polish has something to average.
+  model.boxes = {{8.3, 16.3, -10.1, 3.9, 10}, {-18.2, -9.2, 5.1, 15.1, 14}, {-5.9, 2.1, -19.8, -11.8, 7}};
+  Fixture f;
+  build(s, f, Vector3d(1.5, -1.0, 0.0), &model);
+  georef::GridSearchConfig grid;
+  ASSERT_GT(grid.polish_plane_balance, 0.0);
+  const auto r = georef::refine_local_map(f.model, f.hmap, f.input, grid, {}, {});
+  ASSERT_FALSE(r.hypotheses.empty());
+  const Eigen::Isometry3d T_min = r.hypotheses.front().registration.T_model_scene;
+  const georef::SlippageResult at_min = georef::slippage(f.model, f.local, T_min, grid.registration.association,
+                                                         georef::AcceptanceConfig{}.slippage);
+  EXPECT_DOUBLE_EQ(r.kappa_local, at_min.kappa_local);
+  EXPECT_DOUBLE_EQ(r.kappa_model, at_min.kappa_model);
+  EXPECT_DOUBLE_EQ(r.score, r.hypotheses.front().plausibility.s_W);
+  // T_ref is the polish of the minimum, within polish_max_shift_m of it.
+  // The finest level the minimum's registration used (this sparse toy scan leaves 0.5 m with too few pairs).
+  const std::vector<double> cells = surfel::SurfelMapConfig{}.cell_sizes_m;  // both maps have every level
+  std::size_t level = 0;
+  for (std::size_t li = 0; li < cells.size(); ++li)
+    for (const auto& l : r.hypotheses.front().registration.levels)
+      if (!l.skipped && l.cell_size_m == cells[li]) level = li;
+  const Eigen::Isometry3d T_polished = georef::polish_pose(f.model, f.local, T_min, grid, cells, level);
+  EXPECT_TRUE(r.T_ref.isApprox(T_polished, 1e-12));
+  const double moved = (T_polished.translation() - T_min.translation()).norm();
+  EXPECT_GT(moved, 1e-3);  // the polish does move the pose here
+  EXPECT_LE(moved, grid.polish_max_shift_m);
+  grid.polish_plane_balance = 0.0;
+  const auto plain = georef::refine_local_map(f.model, f.hmap, f.input, grid, {}, {});
+  ASSERT_FALSE(plain.hypotheses.empty());
+  EXPECT_TRUE(plain.T_ref.isApprox(plain.hypotheses.front().registration.T_model_scene, 1e-12));
+  EXPECT_EQ(plain.accepted, r.accepted);
+  EXPECT_DOUBLE_EQ(plain.kappa_local, r.kappa_local);
 }

@@ -131,9 +131,9 @@ surfel::RegistrationConfig grid_search_level_config(const GridSearchConfig& grid
 
 Eigen::Isometry3d polish_pose(const surfel::SurfelMap& model_surfels, const surfel::SurfelMap& local_surfels,
                               const Eigen::Isometry3d& T_min, const GridSearchConfig& grid,
-                              const std::vector<double>& cells) {
-  if (!(grid.polish_plane_balance > 0.0) || cells.empty()) return T_min;
-  surfel::RegistrationConfig cfg = grid_search_level_config(grid, cells, cells.size() - 1);
+                              const std::vector<double>& cells, std::size_t level) {
+  if (!(grid.polish_plane_balance > 0.0) || level >= cells.size()) return T_min;
+  surfel::RegistrationConfig cfg = grid_search_level_config(grid, cells, level);
   cfg.association.plane_ratio = grid.polish_plane_ratio;
   cfg.plane_balance.exponent = grid.polish_plane_balance;
   cfg.max_scene_surfels = grid.polish_max_scene_surfels;
@@ -265,6 +265,7 @@ RefinementResult refine_local_map(const surfel::SurfelMap& model_surfels, const 
   Hypothesis& best = unique.front();
   // Its information on the finest level its registration used (as within one
   // coarse-to-fine registration: a skipped level keeps the previous one's).
+  std::size_t info_level = cells.size();  // none
   for (std::size_t li = cells.size(); li-- > 0;) {
     const auto& levels = best.registration.levels;
     const bool used = std::any_of(levels.begin(), levels.end(), [&](const surfel::LevelResult& l) {
@@ -274,17 +275,19 @@ RefinementResult refine_local_map(const surfel::SurfelMap& model_surfels, const 
     best.registration.information =
         surfel::registration_information(model_surfels, *local.surfels, best.registration.T_model_scene,
                                          level_config(li));
+    info_level = li;
     break;
   }
-  out.T_ref = polish_pose(model_surfels, *local.surfels, best.registration.T_model_scene, grid, cells);
+  out.T_ref = polish_pose(model_surfels, *local.surfels, best.registration.T_model_scene, grid, cells, info_level);
   out.score = best.plausibility.s_W;
   out.information = best.registration.information;
   out.n_unique = unique.size();
   const double t_slip = watch.milliseconds();
   out.score_ms = t_slip - t_score;
   // Slippage test in both directions ([P] III-D).
-  const SlippageResult slip =
-      slippage(model_surfels, *local.surfels, out.T_ref, grid.registration.association, acc.slippage);
+  // At the minimum, not at the polished pose: the polish must not decide the acceptance.
+  const SlippageResult slip = slippage(model_surfels, *local.surfels, best.registration.T_model_scene,
+                                       grid.registration.association, acc.slippage);
   out.kappa_local = slip.kappa_local;
   out.kappa_model = slip.kappa_model;
   out.search_ms = watch.milliseconds();

@@ -252,11 +252,12 @@ surfel::RegistrationConfig grid_search_level_config(const GridSearchConfig& grid
                                                    std::size_t level);
 
 /// The polish of the kept minimum T_min (GridSearchConfig::polish_plane_balance):
-/// its finest-level registration again with plane balancing and point-to-plane
+/// the registration of level `level` of `cells` (the finest one the minimum's
+/// registration did not skip) again, with plane balancing and point-to-plane
 /// weights; T_min itself when off, not converged or moved beyond polish_max_shift_m.
 Eigen::Isometry3d polish_pose(const surfel::SurfelMap& model_surfels, const surfel::SurfelMap& local_surfels,
                               const Eigen::Isometry3d& T_min, const GridSearchConfig& grid,
-                              const std::vector<double>& cells);
+                              const std::vector<double>& cells, std::size_t level);
 
 /// The whole refinement of one local map. Hypotheses run in parallel (TBB).
 RefinementResult refine_local_map(const surfel::SurfelMap& model_surfels, const model::HeightMap& height_map,
