@@ -241,7 +241,9 @@ double gnss_rmse(const testing::Flight& f) {
 
 TEST(OptimizeTest, BothModesAndTheirOutputs) {
   const StageFlight s = stage_flight();
-  const OptimizeRun run = optimize(s.base, s.refined, OptimizeConfig{});
+  OptimizeConfig config;
+  config.graph.refined.min_sigma_m = 0.03;  // the synthetic refined poses' own noise (default: a model's 0.1 m)
+  const OptimizeRun run = optimize(s.base, s.refined, config);
   ASSERT_TRUE(run.raw && run.refined);
   EXPECT_EQ(run.raw->stats[static_cast<int>(ResidualType::kAbsolutePose)].count, 0u);
   EXPECT_EQ(run.refined->stats[static_cast<int>(ResidualType::kAbsolutePose)].count, s.refined.size());

@@ -67,7 +67,13 @@ void describe(V& v, GnssConfig& c) {
 /// Refined GNSS poses (d_a).
 struct RefinedConfig {
   double information_scale = 1.0;  ///< registration information x this
-  double min_sigma_m = 0.02;       ///< translation sigma floor added to the covariance [m]
+  /// Translation sigma added to the covariance [m]. The registration's own
+  /// covariance counts every surfel pair as independent (millimetres); what
+  /// limits a refined pose is the model's facade error averaged over the facades
+  /// in view: ~0.1 m (accepted RMSE 0.09–0.12 m on the synthetic flights).
+  /// 0.02 / 0.05 / 0.1 m: optimised RMSE campus 0.103 / 0.103 / 0.111, canyon
+  /// 0.055 / 0.051 / 0.047, outliers 0.119 / 0.114 / 0.103 m (docs/results.md).
+  double min_sigma_m = 0.1;
   double min_sigma_rad = 0.002;    ///< rotation sigma floor added to the covariance [rad]
 };
 template <class V>
