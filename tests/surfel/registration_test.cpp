@@ -159,12 +159,15 @@ TEST(Registration, ModelAccuracyAveragesFacadesThatAreOffTheirModelPlanes) {
   };
   const auto model_rects = facades(0.0, 0.0), scene_rects = facades(0.2, -0.1);
   const Fixture f = make_fixture(model_rects, Eigen::Isometry3d::Identity(), 0.0, &scene_rects);
+  const auto registered = [&f](const RegistrationConfig& c) {
+    RegistrationResult r = register_surfels(f.model, f.scene, Eigen::Isometry3d::Identity(), c);
+    EXPECT_TRUE(r.converged);
+    return r;
+  };
   RegistrationConfig cfg;
-  const auto plain = register_surfels(f.model, f.scene, Eigen::Isometry3d::Identity(), cfg);
+  const auto plain = registered(cfg);
   cfg.association.model_sigma_m = 0.2;
-  const auto with_accuracy = register_surfels(f.model, f.scene, Eigen::Isometry3d::Identity(), cfg);
-  ASSERT_TRUE(plain.converged);
-  ASSERT_TRUE(with_accuracy.converged);
+  const auto with_accuracy = registered(cfg);
   const double x_plain = plain.T_model_scene.translation().x();
   const double x_mean = with_accuracy.T_model_scene.translation().x();
   EXPECT_NEAR(x_mean, -0.1, 0.03);
@@ -175,11 +178,9 @@ TEST(Registration, ModelAccuracyAveragesFacadesThatAreOffTheirModelPlanes) {
   // (−0.2 + 0.1) / 2 = −0.05 m instead of the area-weighted −0.1 m; the
   // information matrix is that of the pairs as associated (same scale).
   cfg.association.plane_ratio = 0.1;
-  const auto unbalanced = register_surfels(f.model, f.scene, Eigen::Isometry3d::Identity(), cfg);
+  const auto unbalanced = registered(cfg);
   cfg.plane_balance.exponent = 1.0;
-  const auto balanced = register_surfels(f.model, f.scene, Eigen::Isometry3d::Identity(), cfg);
-  ASSERT_TRUE(unbalanced.converged);
-  ASSERT_TRUE(balanced.converged);
+  const auto balanced = registered(cfg);
   const double x_unbalanced = unbalanced.T_model_scene.translation().x();
   const double x_balanced = balanced.T_model_scene.translation().x();
   EXPECT_NEAR(x_unbalanced, -0.1, 0.03);
