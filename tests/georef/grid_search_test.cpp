@@ -209,10 +209,8 @@ TEST(GridSearch, PolishMovesOnlyTheReportedPoseNotTheAcceptance) {
   const auto r = georef::refine_local_map(f.model, f.hmap, f.input, grid, {}, {});
   ASSERT_FALSE(r.hypotheses.empty());
   const Eigen::Isometry3d T_min = r.hypotheses.front().registration.T_model_scene;
-  surfel::AssociationConfig exact_model = grid.registration.association;  // κ takes the model as exact
-  exact_model.model_sigma_m = 0.0;
   const georef::SlippageResult at_min =
-      georef::slippage(f.model, f.local, T_min, exact_model, georef::AcceptanceConfig{}.slippage);
+      georef::slippage(f.model, f.local, T_min, grid.registration.association, georef::AcceptanceConfig{}.slippage);
   EXPECT_DOUBLE_EQ(r.kappa_local, at_min.kappa_local);
   EXPECT_DOUBLE_EQ(r.kappa_model, at_min.kappa_model);
   EXPECT_DOUBLE_EQ(r.score, r.hypotheses.front().plausibility.s_W);

@@ -173,7 +173,7 @@ TEST(Registration, ModelAccuracyAveragesFacadesThatAreOffTheirModelPlanes) {
   EXPECT_NEAR(x_mean, -0.1, 0.03);
   EXPECT_LT(x_plain, -0.16);  // the larger facade's −0.2 m
   // y is not what this test measures: the facades' offsets are along x; the
-  // flatter cost leaves y a few centimetres loose (GCC 0.00, clang −0.02 m).
+  // flatter cost leaves y a few centimetres loose (GCC within 0.01 m, clang −0.022 m).
   EXPECT_NEAR(with_accuracy.T_model_scene.translation().y(), 0.0, 0.08);
   // Point-to-plane weights, then plane balancing (alpha = 1): both facades
   // count the same whatever their area, so the pose is their plain mean,

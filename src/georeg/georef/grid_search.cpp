@@ -285,15 +285,9 @@ RefinementResult refine_local_map(const surfel::SurfelMap& model_surfels, const 
   const double t_slip = watch.milliseconds();
   out.score_ms = t_slip - t_score;
   // Slippage test in both directions ([P] III-D).
-  // At the minimum, not at the polished pose: the polish must not decide the
-  // acceptance. The pairs as [P] forms them, the model taken as exact (no
-  // model_sigma_m: it would also widen the local map's side in the model →
-  // local direction, and τ was chosen without it; with it a roof-dominated
-  // NRW map 0.53 m off passed τ).
-  surfel::AssociationConfig slip_association = grid.registration.association;
-  slip_association.model_sigma_m = 0.0;
-  const SlippageResult slip =
-      slippage(model_surfels, *local.surfels, best.registration.T_model_scene, slip_association, acc.slippage);
+  // At the minimum, not at the polished pose: the polish must not decide the acceptance.
+  const SlippageResult slip = slippage(model_surfels, *local.surfels, best.registration.T_model_scene,
+                                       grid.registration.association, acc.slippage);
   out.kappa_local = slip.kappa_local;
   out.kappa_model = slip.kappa_model;
   out.search_ms = watch.milliseconds();

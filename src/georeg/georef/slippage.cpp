@@ -46,8 +46,14 @@ double condition_number(const Eigen::Matrix3d& S) {
 }
 
 SlippageResult slippage(const surfel::SurfelMap& model, const surfel::SurfelMap& local,
-                        const Eigen::Isometry3d& T_map_local, const surfel::AssociationConfig& association,
+                        const Eigen::Isometry3d& T_map_local, const surfel::AssociationConfig& association_in,
                         const SlippageConfig& cfg) {
+  // The pairs as [P] forms them, the model taken as exact: model_sigma_m is a
+  // property of the model, but the model → local direction below registers
+  // the model against the local map, and τ was chosen without it (with it a
+  // roof-dominated NRW map 0.53 m off passed τ).
+  surfel::AssociationConfig association = association_in;
+  association.model_sigma_m = 0.0;
   SlippageResult r;
   Eigen::Matrix3d S_model = Eigen::Matrix3d::Zero();
   // Every level both maps share contributes (a sparse local map may have no

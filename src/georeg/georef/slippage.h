@@ -49,6 +49,7 @@ struct SlippageResult {
 };
 
 /// Both directions, summed over every level the two maps share.
+/// The association's model_sigma_m is ignored (the model taken as exact, as τ was chosen).
 SlippageResult slippage(const surfel::SurfelMap& model, const surfel::SurfelMap& local,
                         const Eigen::Isometry3d& T_map_local, const surfel::AssociationConfig& association,
                         const SlippageConfig& config);
