@@ -282,6 +282,47 @@ TEST(TrajectoryGenerator, AutoLoopOverOpenTerrainKeepsItsAnchors) {
 }
 
 
+// A real tile's densest square is mostly open ground: with the buildings'
+// footprints the loop maps the buildings instead of crossing the fields.
+TEST(TrajectoryGenerator, AutoLoopWithFootprintsKeepsToTheBuildings) {
+  testing::BoxCity city;
+  city.bounds = Eigen::AlignedBox2d(Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(300.0, 300.0));
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j) {
+      const double x0 = 40.0 + i * 45.0, y0 = 40.0 + j * 45.0;
+      city.boxes.emplace_back(Eigen::Vector3d(x0, y0, 0.0), Eigen::Vector3d(x0 + 25.0, y0 + 25.0, 10.0));
+    }
+  FlightConfig c = city_flight();
+  c.duration_s = 120.0;
+  c.height_agl_m = 8.0;
+  c.hover_interval_s = 0.0;
+  const auto building_distance = [&](const Eigen::Vector2d& p) {
+    double d = 1e9;
+    for (const auto& b : city.boxes)
+      d = std::min(d, std::sqrt(Eigen::AlignedBox2d(b.min().head<2>(), b.max().head<2>()).squaredExteriorDistance(p)));
+    return d;
+  };
+  // Share of the flown path (sampled every second) farther than 2 D from every building.
+  const auto far_share = [&](const GeneratedTrajectory& g) {
+    int far = 0, n = 0;
+    for (double t = g.truth.t_begin(); t <= g.truth.t_end(); t += 1.0, ++n)
+      if (building_distance(g.truth.pose(t).translation().head<2>()) > 2.0 * c.max_building_distance_m) ++far;
+    return static_cast<double>(far) / std::max(1, n);
+  };
+  FlightEnvironment env = city.environment();
+  const GeneratedTrajectory open = generate_trajectory(c, env, 1, "test");
+  for (const auto& b : city.boxes)
+    env.building_footprints.push_back({b.min().head<2>(), Eigen::Vector2d(b.max().x(), b.min().y()),
+                                       b.max().head<2>(), Eigen::Vector2d(b.min().x(), b.max().y())});
+  const GeneratedTrajectory near = generate_trajectory(c, env, 1, "test");
+  EXPECT_GT(far_share(open), 0.5);   // the ellipse around the area's centre: mostly over the fields
+  EXPECT_LT(far_share(near), 0.05);  // with footprints: among the buildings
+  EXPECT_GT(near.check.min_clearance_m, c.limits.min_clearance_m - 1e-6);
+  c.max_building_distance_m = 0.0;  // off: the same loop as without footprints
+  const GeneratedTrajectory off = generate_trajectory(c, env, 1, "test");
+  EXPECT_EQ(off.route.points.size(), open.route.points.size());
+}
+
 // A lamp post: a 0.1 m square pole of 9 m whose footprint falls between the
 // planner's cell centres, so top_z never sees it; the clearance function and
 // the world mesh do.

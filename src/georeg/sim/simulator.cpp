@@ -134,6 +134,13 @@ FlightEnvironment flight_environment(const ScenarioConfig& s, const City& city, 
       if (st.canyon)
         for (double f : {0.3, 0.7}) env.visit_points.push_back((1.0 - f) * st.a + f * st.b - o);
   if (city.synthetic) return env;
+  for (const BuildingInfo& b : city.buildings) {
+    if (b.footprint.empty() || b.footprint[0].size() < 3) continue;
+    std::vector<Eigen::Vector2d> ring;
+    ring.reserve(b.footprint[0].size());
+    for (const Eigen::Vector2d& p : b.footprint[0]) ring.push_back(p - o);
+    env.building_footprints.push_back(std::move(ring));
+  }
 
   // Tiles read from files: a loop around the most built-up part, or for a
   // canyon flight around the tiles' most sky-blocked street point, passing

@@ -91,6 +91,7 @@ struct FreeGrid {
   double x0 = 0, y0 = 0, cell = 1;
   int nx = 0, ny = 0;
   std::vector<float> dist;  // distance to the nearest blocked cell [m]
+  std::vector<float> building_dist;  // distance to the nearest building footprint [m]; empty = none given
   std::vector<int> component;
 
   std::size_t idx(int ix, int iy) const { return static_cast<std::size_t>(iy) * nx + ix; }
@@ -135,8 +136,11 @@ void edt_1d(const std::vector<double>& f, std::vector<double>& d, int n, std::ve
 }
 
 /// Distance [m] from every cell to the nearest blocked cell (grid border blocked).
-void distance_transform(FreeGrid& g, const std::vector<char>& blocked) {
+/// Distance from every cell centre to the nearest marked cell [m]; with
+/// `border_marked` the cells just outside the grid count as marked.
+std::vector<float> distance_field(const FreeGrid& g, const std::vector<char>& blocked, bool border_marked) {
   const double big = 1e12;
+  const double border = border_marked ? 0.0 : big;
   const int nx = g.nx, ny = g.ny;
   std::vector<double> grid(static_cast<std::size_t>(nx) * ny);
   for (std::size_t i = 0; i < grid.size(); ++i) grid[i] = blocked[i] ? 0.0 : big;
@@ -145,21 +149,51 @@ void distance_transform(FreeGrid& g, const std::vector<char>& blocked) {
   std::vector<int> v(n);
   // Rows, with a blocked cell just outside each end (the border).
   for (int iy = 0; iy < ny; ++iy) {
-    f[0] = 0.0;
+    f[0] = border;
     for (int ix = 0; ix < nx; ++ix) f[ix + 1] = grid[g.idx(ix, iy)];
-    f[nx + 1] = 0.0;
+    f[nx + 1] = border;
     edt_1d(f, d, nx + 2, v, z);
     for (int ix = 0; ix < nx; ++ix) grid[g.idx(ix, iy)] = d[ix + 1];
   }
   for (int ix = 0; ix < nx; ++ix) {
-    f[0] = 0.0;
+    f[0] = border;
     for (int iy = 0; iy < ny; ++iy) f[iy + 1] = grid[g.idx(ix, iy)];
-    f[ny + 1] = 0.0;
+    f[ny + 1] = border;
     edt_1d(f, d, ny + 2, v, z);
     for (int iy = 0; iy < ny; ++iy) grid[g.idx(ix, iy)] = d[iy + 1];
   }
-  g.dist.resize(grid.size());
-  for (std::size_t i = 0; i < grid.size(); ++i) g.dist[i] = static_cast<float>(std::sqrt(grid[i]) * g.cell);
+  std::vector<float> out(grid.size());
+  for (std::size_t i = 0; i < grid.size(); ++i) out[i] = static_cast<float>(std::sqrt(grid[i]) * g.cell);
+  return out;
+}
+
+bool inside_ring(const std::vector<Eigen::Vector2d>& ring, const Eigen::Vector2d& p) {
+  bool in = false;
+  for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
+    const Eigen::Vector2d& a = ring[i];
+    const Eigen::Vector2d& b = ring[j];
+    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
+      in = !in;
+  }
+  return in;
+}
+
+/// Distance from every cell to the nearest cell whose centre lies inside a
+/// building footprint [m] (empty without footprints).
+std::vector<float> building_distance(const FreeGrid& g, const std::vector<std::vector<Eigen::Vector2d>>& rings) {
+  if (rings.empty()) return {};
+  std::vector<char> inside(static_cast<std::size_t>(g.nx) * g.ny, 0);
+  for (const auto& ring : rings) {
+    if (ring.size() < 3) continue;
+    Eigen::AlignedBox2d box;
+    for (const auto& p : ring) box.extend(p);
+    const auto [x0, y0] = g.cell_of(box.min());
+    const auto [x1, y1] = g.cell_of(box.max());
+    for (int iy = std::max(0, y0); iy <= std::min(g.ny - 1, y1); ++iy)
+      for (int ix = std::max(0, x0); ix <= std::min(g.nx - 1, x1); ++ix)
+        if (inside_ring(ring, g.centre(ix, iy))) inside[g.idx(ix, iy)] = 1;
+  }
+  return distance_field(g, inside, false);
 }
 
 /// Blocks every cell that a triangle reaching higher than `max_obstacle`
@@ -223,7 +257,8 @@ FreeGrid build_free_grid(const FlightConfig& c, const FlightEnvironment& env, do
       blocked[g.idx(ix, iy)] = h > max_obstacle ? 1 : 0;
     }
   if (env.obstacle_mesh) block_mesh_cells(g, *env.obstacle_mesh, env, max_obstacle, blocked);
-  distance_transform(g, blocked);
+  g.dist = distance_field(g, blocked, true);
+  g.building_dist = building_distance(g, env.building_footprints);
   return g;
 }
 
@@ -263,26 +298,36 @@ int label_components(FreeGrid& g, double r) {
   return best;
 }
 
-std::size_t nearest_in_component(const FreeGrid& g, int comp, const Eigen::Vector2d& p) {
+/// The cell of component `comp` nearest to p; with max_building_m > 0 and
+/// footprints, among the cells at most that far from a building (any cell of
+/// the component when none is).
+std::size_t nearest_in_component(const FreeGrid& g, int comp, const Eigen::Vector2d& p, double max_building_m = 0.0) {
+  const bool near_buildings = max_building_m > 0.0 && !g.building_dist.empty();
   std::size_t best = 0;
   double best_d = kInf;
   for (int iy = 0; iy < g.ny; ++iy)
     for (int ix = 0; ix < g.nx; ++ix) {
       const std::size_t i = g.idx(ix, iy);
       if (g.component[i] != comp) continue;
+      if (near_buildings && g.building_dist[i] > max_building_m) continue;
       const double d = (g.centre(ix, iy) - p).squaredNorm();
       if (d < best_d) {
         best_d = d;
         best = i;
       }
     }
+  if (near_buildings && best_d == kInf) return nearest_in_component(g, comp, p);
   return best;
 }
 
 /// A* on 8-connected cells of one component; cost grows near obstacles so the
 /// route keeps to the middle of streets.
+/// With footprints, a cell farther than max_building_m from every building
+/// costs far_weight more per max_building_m beyond it (the loop keeps to
+/// the buildings it maps).
 std::vector<std::size_t> astar(const FreeGrid& g, int comp, std::size_t from, std::size_t to, double r_pref,
-                               double weight) {
+                               double weight, double max_building_m, double far_weight) {
+  const bool near_buildings = max_building_m > 0.0 && !g.building_dist.empty();
   const std::size_t n = g.dist.size();
   std::vector<double> cost(n, kInf);
   std::vector<std::size_t> parent(n, n);
@@ -310,7 +355,9 @@ std::vector<std::size_t> astar(const FreeGrid& g, int comp, std::size_t from, st
         if (g.component[j] != comp) continue;
         const double len = g.cell * ((dx != 0 && dy != 0) ? std::numbers::sqrt2 : 1.0);
         const double near = std::max(0.0, (r_pref - g.dist[j]) / r_pref);
-        const double c = cost[i] + len * (1.0 + weight * near);
+        const double far =
+            near_buildings ? std::max(0.0, (g.building_dist[j] - max_building_m) / max_building_m) : 0.0;
+        const double c = cost[i] + len * (1.0 + weight * near + far_weight * far);
         if (c < cost[j]) {
           cost[j] = c;
           parent[j] = i;
@@ -374,7 +421,7 @@ Route plan_auto_route(const FlightConfig& c, const FlightEnvironment& env, Rng& 
     const double a = phase + 2.0 * kPi * k / c.loop_anchors;
     const double s = rng.uniform(0.8, 1.15);
     const Eigen::Vector2d p = centre + Eigen::Vector2d(half.x() * std::cos(a), half.y() * std::sin(a)) * s;
-    const std::size_t cell = nearest_in_component(g, comp, p);
+    const std::size_t cell = nearest_in_component(g, comp, p, c.max_building_distance_m);
     if (anchors.empty() || anchors.back() != cell) anchors.push_back(cell);
   }
   // Places to visit join the loop in the order of their angle around the centre.
@@ -427,7 +474,8 @@ Route plan_auto_route(const FlightConfig& c, const FlightEnvironment& env, Rng& 
   std::vector<Eigen::Vector2d> loop;
   for (std::size_t k = 0; k < anchors.size(); ++k) {
     const std::size_t a = anchors[k], b = anchors[(k + 1) % anchors.size()];
-    const auto leg = astar(g, comp, a, b, 2.0 * r_req, c.street_centre_weight);
+    const auto leg = astar(g, comp, a, b, 2.0 * r_req, c.street_centre_weight, c.max_building_distance_m,
+                           c.far_from_buildings_weight);
     std::vector<Eigen::Vector2d> cells;
     cells.reserve(leg.size());
     for (const std::size_t i : leg) cells.push_back(g.centre(static_cast<int>(i % g.nx), static_cast<int>(i / g.nx)));

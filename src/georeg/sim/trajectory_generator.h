@@ -141,6 +141,12 @@ struct FlightConfig {
   double corner_radius_m = 6.0;      ///< largest corner fillet radius [m]
   double plan_cell_m = 1.0;          ///< auto: grid cell of the route planner [m]
   double street_centre_weight = 2.0; ///< auto: planner cost for running close to obstacles (keeps to street centres)
+  /// auto, with building footprints (cities read from files): loop anchors
+  /// snap to free cells at most this far from a building, legs pay extra
+  /// beyond it, so the loop maps buildings instead of crossing open fields
+  /// (a real tile's densest square is mostly open ground) [m]; 0 = off.
+  double max_building_distance_m = 15.0;
+  double far_from_buildings_weight = 2.0;  ///< auto: extra cost per max_building_distance_m beyond it
   double clearance_margin_m = 2.0;   ///< auto: extra distance the route keeps beyond min_clearance_m (corner cuts) [m]
   double max_grade = 0.15;           ///< auto: largest height change per metre between route points
   double height_smoothing_m = 12.0;  ///< auto: height profile smoothed along the path over this length [m]
@@ -177,6 +183,11 @@ void describe(V& v, FlightConfig& c) {
   v.field("plan_cell_m", c.plan_cell_m, "auto: route planner grid cell [m]").range(0.25, 20.0);
   v.field("street_centre_weight", c.street_centre_weight,
           "auto: extra planner cost near obstacles, keeps the route to street centres").range(0.0, 100.0);
+  v.field("max_building_distance_m", c.max_building_distance_m,
+          "auto, cities read from files: loop anchors at most this far from a building footprint, legs pay extra "
+          "beyond it (the loop maps buildings, not open fields) [m]; 0 = off").range(0.0, 1000.0);
+  v.field("far_from_buildings_weight", c.far_from_buildings_weight,
+          "auto: extra planner cost per max_building_distance_m beyond max_building_distance_m").range(0.0, 100.0);
   v.field("clearance_margin_m", c.clearance_margin_m,
           "auto: distance the planned route keeps beyond min_clearance_m (corner fillets cut in) [m]")
       .range(0.0, 50.0);
@@ -220,6 +231,11 @@ struct FlightEnvironment {
   /// obstacles that top_z, sampled at cell centres, misses (lamp posts and
   /// their arms, sign poles, gaps between tree-crown clumps, balcony slabs).
   const Mesh* obstacle_mesh = nullptr;
+  /// Optional: outer rings of the buildings' footprints (map frame). When
+  /// given, the auto loop keeps within FlightConfig::max_building_distance_m
+  /// of them (the simulator gives them for cities read from files; a
+  /// synthetic city's planned streets already run between buildings).
+  std::vector<std::vector<Eigen::Vector2d>> building_footprints;
 };
 
 /// The route actually flown (before smoothing), for the summary and tests.
