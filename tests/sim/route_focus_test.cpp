@@ -91,5 +91,31 @@ TEST(RouteFocus, CanyonPointsLieInTheStreetBetweenTheBlocksMostBlockedFirst) {
   EXPECT_TRUE(canyon_points(caster, area, height, clearance, c, 10.0, 96, 0.99).empty());
 }
 
+// A park's tree crowns block the sky too, but give no street canyon: with
+// footprints, only points near a building count.
+TEST(RouteFocus, CanyonPointsKeepNearTheGivenFootprints) {
+  const World w = focus_canyon_world();
+  const RayCaster caster(w);
+  RouteFocusConfig c;
+  c.canyon_cell_m = 2.0;
+  c.canyon_points = 3;
+  c.canyon_separation_m = 12.0;
+  const Eigen::AlignedBox2d area(Eigen::Vector2d(-48, -48), Eigen::Vector2d(48, 48));
+  const std::vector<std::vector<Eigen::Vector2d>> left = {{{-30, -20}, {-6, -20}, {-6, 20}, {-30, 20}}};
+  EXPECT_DOUBLE_EQ(distance_to_footprints(left, Eigen::Vector2d(-10, 0)), 0.0);  // inside
+  EXPECT_NEAR(distance_to_footprints(left, Eigen::Vector2d(0, 0)), 6.0, 1e-12);
+  EXPECT_NEAR(distance_to_footprints(left, Eigen::Vector2d(-3, 23)), std::sqrt(18.0), 1e-12);  // the corner
+  EXPECT_TRUE(std::isinf(distance_to_footprints({}, Eigen::Vector2d(0, 0))));
+  const auto pts = canyon_points(caster, area, 10.0, 2.5, c, 10.0, 96, 0.15, left, 3.0);
+  ASSERT_FALSE(pts.empty());
+  for (const CanyonPoint& p : pts) EXPECT_LE(distance_to_footprints(left, p.xy_map), 3.0) << p.xy_map.transpose();
+  const auto all = canyon_points(caster, area, 10.0, 2.5, c, 10.0, 96, 0.15);
+  ASSERT_FALSE(all.empty());
+  EXPECT_GT(distance_to_footprints(left, all.front().xy_map), 3.0);  // without: the street's middle
+  // The only footprint far from the blocked street: no canyon at all.
+  const std::vector<std::vector<Eigen::Vector2d>> far = {{{40, 40}, {45, 40}, {45, 45}, {40, 45}}};
+  EXPECT_TRUE(canyon_points(caster, area, 10.0, 2.5, c, 10.0, 96, 0.15, far, 3.0).empty());
+}
+
 }  // namespace
 }  // namespace georeg::sim

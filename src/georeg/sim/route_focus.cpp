@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace georeg::sim {
 
@@ -68,9 +69,30 @@ Eigen::AlignedBox2d densest_building_area(const City& city, double side_m, doubl
   return Eigen::AlignedBox2d(best_lo, best_lo + Eigen::Vector2d::Constant(side_m));
 }
 
+double distance_to_footprints(const std::vector<std::vector<Eigen::Vector2d>>& rings, const Eigen::Vector2d& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& ring : rings) {
+    bool inside = false;
+    for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
+      const Eigen::Vector2d& a = ring[i];
+      const Eigen::Vector2d& b = ring[j];
+      if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
+        inside = !inside;
+      const Eigen::Vector2d ab = b - a;
+      const double t = ab.squaredNorm() > 0.0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+      best = std::min(best, (a + t * ab - p).norm());
+    }
+    if (inside) return 0.0;
+  }
+  return best;
+}
+
 std::vector<CanyonPoint> canyon_points(const RayCaster& caster, const Eigen::AlignedBox2d& area_map,
                                        double height_agl_m, double clearance_m, const RouteFocusConfig& config,
-                                       double sky_elevation_mask_deg, int sky_rays, double min_blocked_fraction) {
+                                       double sky_elevation_mask_deg, int sky_rays, double min_blocked_fraction,
+                                       const std::vector<std::vector<Eigen::Vector2d>>& footprints,
+                                       double max_building_distance_m) {
+  const bool near_buildings = !footprints.empty() && max_building_distance_m > 0.0;
   std::vector<CanyonPoint> candidates;
   const double step = config.canyon_cell_m;
   for (double y = area_map.min().y() + 0.5 * step; y < area_map.max().y(); y += step)
@@ -81,6 +103,8 @@ std::vector<CanyonPoint> canyon_points(const RayCaster& caster, const Eigen::Ali
       // or a yard; not a roof, the inside of a building, a tree crown).
       if (caster.surface_height(x, y) > ground + 0.5 * height_agl_m) continue;
       if (caster.clearance(p, clearance_m) < clearance_m) continue;
+      if (near_buildings && distance_to_footprints(footprints, Eigen::Vector2d(x, y)) > max_building_distance_m)
+        continue;
       const double blocked = caster.sky_view(p, sky_elevation_mask_deg, sky_rays).blocked_fraction;
       if (blocked > min_blocked_fraction) candidates.push_back({Eigen::Vector2d(x, y), blocked});
     }

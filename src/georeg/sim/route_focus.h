@@ -17,7 +17,11 @@
 namespace georeg::sim {
 
 struct RouteFocusConfig {
-  double area_m = 400.0;            ///< side of the square the auto loop is laid in (the synthetic cities' size) [m]
+  /// Side of the square the auto loop is laid in [m]. 166 s at 3 m/s fly
+  /// ~500 m: a loop in 200 m (~350 m a lap) maps its buildings more than once;
+  /// 400 m (the synthetic cities' size, dense throughout) put most of the NRW
+  /// tile's loop over open fields (docs/results.md, NRW tile).
+  double area_m = 200.0;
   double density_step_m = 20.0;     ///< step of the search for the densest square [m]
   double canyon_cell_m = 6.0;       ///< spacing of the candidate canyon points [m]
   int canyon_points = 3;            ///< canyon points the route visits (canyon scenarios)
@@ -59,8 +63,17 @@ struct CanyonPoint {
 /// (RayCaster::sky_view with the GNSS model's mask and ray count). Returns at
 /// most `count`, most blocked first, `separation_m` apart, each blocking
 /// more than `min_blocked_fraction`.
+/// With `footprints` (outer rings, map frame) and max_building_distance_m > 0,
+/// only points at most that far from a building count: the sky a tree crown
+/// blocks in a park gives no street canyon.
 std::vector<CanyonPoint> canyon_points(const RayCaster& caster, const Eigen::AlignedBox2d& area_map,
                                        double height_agl_m, double clearance_m, const RouteFocusConfig& config,
-                                       double sky_elevation_mask_deg, int sky_rays, double min_blocked_fraction);
+                                       double sky_elevation_mask_deg, int sky_rays, double min_blocked_fraction,
+                                       const std::vector<std::vector<Eigen::Vector2d>>& footprints = {},
+                                       double max_building_distance_m = 0.0);
+
+/// Distance from p to the nearest of the polygons `rings` (0 inside one;
+/// +inf without rings) [m].
+double distance_to_footprints(const std::vector<std::vector<Eigen::Vector2d>>& rings, const Eigen::Vector2d& p);
 
 }  // namespace georeg::sim

@@ -154,7 +154,8 @@ FlightEnvironment flight_environment(const ScenarioConfig& s, const City& city, 
       RouteFocusConfig one = rf;
       one.canyon_points = count;
       return canyon_points(caster, where, s.flight.height_agl_m, clearance, one, s.gnss.sky_elevation_mask_deg,
-                           s.gnss.sky_rays, s.gnss.multipath_onset_fraction);
+                           s.gnss.sky_rays, s.gnss.multipath_onset_fraction, env.building_footprints,
+                           s.flight.max_building_distance_m);
     };
     const auto deepest = find(env.bounds, 1);
     if (deepest.empty()) {

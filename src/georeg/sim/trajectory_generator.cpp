@@ -464,6 +464,12 @@ Route plan_auto_route(const FlightConfig& c, const FlightEnvironment& env, Rng& 
       std::rotate(anchors.begin(), anchors.begin() + static_cast<std::ptrdiff_t>(start), anchors.end());
     }
   }
+  if (!g.building_dist.empty())
+    for (std::size_t cell : anchors)
+      spdlog::debug("{}: loop anchor at map ({:.0f}, {:.0f}), {:.1f} m from a building footprint", source,
+                    g.centre(static_cast<int>(cell % g.nx), static_cast<int>(cell / g.nx)).x(),
+                    g.centre(static_cast<int>(cell % g.nx), static_cast<int>(cell / g.nx)).y(),
+                    g.building_dist[cell]);
   if (anchors.size() < 2)
     throw InputError(source, InputError::field("flight.loop_radius_fraction"),
                      "the free space around the city centre is too small for a loop");
