@@ -44,8 +44,12 @@ struct GnssConfig {
   double gate_m = 30.0;               ///< reject a fix farther than this from the prediction T_a p_X(t) [m]
   int regate_iterations = 1;          ///< re-gate all fixes against the optimised trajectory
                                       ///< and solve again while the accepted set changes
-  double weight_with_refined = 0.01;  ///< raw GNSS sigma x 1/sqrt(weight) when refined poses exist
-                                      ///< (0.01: 10x sigma, raw GNSS only bridges gaps between refined poses)
+  /// Raw GNSS sigma x 1/sqrt(weight) when refined poses exist (1e-3: ~32x
+  /// sigma, raw GNSS only bridges gaps between refined poses). 0.01 (10x)
+  /// bent the trajectory by up to 1 m towards the biased fixes where a flight
+  /// left the mapped buildings for 45 s (NRW campus optimised 0.375 -> 0.082 m;
+  /// synthetic campus 0.111 -> 0.097 m; docs/results.md).
+  double weight_with_refined = 1e-3;
 };
 template <class V>
 void describe(V& v, GnssConfig& c) {
@@ -61,7 +65,7 @@ void describe(V& v, GnssConfig& c) {
       .range(0, 100);
   v.field("weight_with_refined", c.weight_with_refined,
           "relative weight of raw GNSS when refined poses are present (1: unchanged, "
-          "small: raw GNSS stays in at low weight; 0.01 = 10x its sigma)").range(1e-12, 1.0);
+          "small: raw GNSS stays in at low weight; 1e-3 = ~32x its sigma)").range(1e-12, 1.0);
 }
 
 /// Refined GNSS poses (d_a).

@@ -8,7 +8,7 @@
 //             -> OUT/trajectory_raw_gnss.tum
 //   refined   the accepted refined GNSS poses of OUT/refined_gnss.csv (d_a)
 //             + raw GNSS kept in at low weight (graph.gnss.weight_with_refined:
-//             sigma x 1/sqrt(weight), default 0.01 = 10x the receiver's sigma,
+//             sigma x 1/sqrt(weight), default 1e-3 = ~32x the receiver's sigma,
 //             so it only bridges stretches without accepted local maps)
 //             + d_o + e_Delta -> OUT/trajectory.tum
 //
