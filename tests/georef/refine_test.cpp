@@ -199,6 +199,32 @@ TEST(Refine, GrossGnssOutlierSearchesAroundTheTrackedPose) {
   EXPECT_LT((alone_track.row.p_world - truth_world(f)).norm(), 0.25);
 }
 
+TEST(Refine, GnssDropOutSearchesAroundTheTrackedPose) {
+  // No fix within the interpolation window: rejected with the reason without
+  // a track; with a fresh tracked pose the search is centred on it.
+  Flight f = flight();
+  f.inputs.fixes.clear();
+  georef::RefineConfig cfg;
+  cfg.grid.radius_m = 0.0;  // the search from the initial pose alone (see the test above)
+  const auto alone = georef::refine_local_map(f.W, f.inputs, cfg, false);
+  EXPECT_FALSE(alone.row.accepted);
+  EXPECT_NE(alone.row.reason.find("no GNSS"), std::string::npos) << alone.row.reason;
+  Eigen::Isometry3d T_track = f.T_map_odom;
+  T_track.translation() += Vector3d(0.05, -0.03, 0.02);
+  f.inputs.tracked_map_odom = std::pair{f.W.t_ref - 10.0, T_track};
+  const auto tracked = georef::refine_local_map(f.W, f.inputs, cfg, false);
+  EXPECT_TRUE(tracked.initial_from_track);
+  EXPECT_FALSE(tracked.height_from_model);  // the tracked height is kept
+  EXPECT_LT(((T_track * f.W.T_odom_body_ref).translation() - tracked.T_map_body_init.translation()).norm(), 1e-9);
+  ASSERT_TRUE(tracked.row.accepted) << tracked.row.reason;
+  EXPECT_LT((tracked.row.p_world - truth_world(f)).norm(), 0.25);
+  // A track older than tracked_max_age_s does not count: rejected again.
+  f.inputs.tracked_map_odom = std::pair{f.W.t_ref - cfg.tracked_max_age_s - 1.0, T_track};
+  const auto stale = georef::refine_local_map(f.W, f.inputs, cfg, false);
+  EXPECT_FALSE(stale.row.accepted);
+  EXPECT_NE(stale.row.reason.find("no GNSS"), std::string::npos) << stale.row.reason;
+}
+
 TEST(Refine, GnssHeightWhenConfigured) {
   const Flight& f = flight();
   georef::RefineConfig cfg;

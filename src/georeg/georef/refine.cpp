@@ -69,10 +69,16 @@ LocalMapRefinement refine_local_map(const odometry::LocalMap& W, const RefineInp
   // [P] III-C: horizontal position from GNSS at the reference time.
   std::string why;
   const auto p_gnss = interpolate_fix(in.fixes, t_ref, cfg.initial_pose, &why);
-  if (!p_gnss) {
+  const bool track_fresh = cfg.track_position && in.tracked_map_odom && t_ref >= in.tracked_map_odom->first &&
+                           t_ref - in.tracked_map_odom->first <= cfg.tracked_max_age_s;
+  if (!p_gnss && !track_fresh) {
     out.row = rejected_row(t_ref, "no GNSS within the local map's window: " + why);
     return out;
   }
+  // A GNSS drop-out longer than the interpolation allows: with a tracked pose
+  // (the last accepted local map carried on by the odometry) the search is
+  // centred on that instead (beyond [P]).
+  const bool init_from_track = !p_gnss;
   // [P] III-C: orientation from the IMU / magnetometer attitude.
   const auto q_enu_body = interpolate_attitude(in.attitude, t_ref, cfg.max_attitude_gap_s);
   if (!q_enu_body) {
@@ -94,10 +100,15 @@ LocalMapRefinement refine_local_map(const odometry::LocalMap& W, const RefineInp
   const Eigen::Matrix3d R_map_odom = rot_z(yaw_map_odom);
   Eigen::Isometry3d T_map_odom = Eigen::Isometry3d::Identity();
   T_map_odom.linear() = R_map_odom;
-  T_map_odom.translation() = *p_gnss - R_map_odom * W.T_odom_body_ref.translation();
+  if (init_from_track) {
+    T_map_odom = in.tracked_map_odom->second;  // its yaw and height too
+    spdlog::debug("local map {}: no GNSS within the window ({}): searching around the tracked pose", W.id, why);
+  } else {
+    T_map_odom.translation() = *p_gnss - R_map_odom * W.T_odom_body_ref.translation();
+  }
 
   // [P] III-C: "initialize the height from the model's height map".
-  if (cfg.initial_pose.height_source == HeightSource::kModel) {
+  if (cfg.initial_pose.height_source == HeightSource::kModel && !init_from_track) {
     std::vector<Eigen::Vector3d> ground;
     ground.reserve(W.ground_points_odom.size());
     for (const auto& p : W.ground_points_odom) ground.push_back(T_map_odom * p.cast<double>());
@@ -119,10 +130,10 @@ LocalMapRefinement refine_local_map(const odometry::LocalMap& W, const RefineInp
     local.ground_points_local = &W.ground_points_odom;
     local.min_ground_points = cfg.initial_pose.min_ground_points;
   }
-  if (cfg.track_position && in.tracked_map_odom && t_ref >= in.tracked_map_odom->first &&
-      t_ref - in.tracked_map_odom->first <= cfg.tracked_max_age_s) {
-    local.extra_initial_poses.push_back(in.tracked_map_odom->second);
+  if (track_fresh) {
+    if (!init_from_track) local.extra_initial_poses.push_back(in.tracked_map_odom->second);
     out.position_tracked = true;
+    out.initial_from_track = init_from_track;
   }
   std::size_t n_points = 0;
   for (const auto& s : W.scans) {

@@ -161,7 +161,7 @@ struct LocalMapRefinement {
   bool yaw_tracked = false;                   ///< started from RefineInputs::tracked_yaw_map_odom
   bool position_tracked = false;              ///< had the tracked hypothesis (RefineInputs::tracked_map_odom)
   bool accepted_by_track = false;             ///< accepted with tracked_gamma (agrees with the tracked pose)
-  bool initial_from_track = false;            ///< GNSS put W outside the model: the grid is centred on the tracked pose
+  bool initial_from_track = false;            ///< GNSS put W outside the model, or none in its window: the grid is centred on the tracked pose
   bool searched = false;                      ///< the grid search ran
   std::size_t n_unique = 0;                   ///< distinct converged hypotheses
   bool height_from_model = false;             ///< initial height from the ground points on the height map
