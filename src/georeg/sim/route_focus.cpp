@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "georeg/sim/world_detail.h"
+
 namespace georeg::sim {
 
 namespace {
@@ -72,17 +74,13 @@ Eigen::AlignedBox2d densest_building_area(const City& city, double side_m, doubl
 double distance_to_footprints(const std::vector<std::vector<Eigen::Vector2d>>& rings, const Eigen::Vector2d& p) {
   double best = std::numeric_limits<double>::infinity();
   for (const auto& ring : rings) {
-    bool inside = false;
+    if (detail::point_in_ring(ring, p)) return 0.0;
     for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
       const Eigen::Vector2d& a = ring[i];
-      const Eigen::Vector2d& b = ring[j];
-      if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
-        inside = !inside;
-      const Eigen::Vector2d ab = b - a;
+      const Eigen::Vector2d ab = ring[j] - a;
       const double t = ab.squaredNorm() > 0.0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
       best = std::min(best, (a + t * ab - p).norm());
     }
-    if (inside) return 0.0;
   }
   return best;
 }

@@ -12,6 +12,7 @@
 #include "georeg/common/log.h"
 #include "georeg/common/units.h"
 #include "georeg/sim/gauss_markov.h"
+#include "georeg/sim/world_detail.h"
 
 namespace georeg::sim {
 
@@ -167,17 +168,6 @@ std::vector<float> distance_field(const FreeGrid& g, const std::vector<char>& bl
   return out;
 }
 
-bool inside_ring(const std::vector<Eigen::Vector2d>& ring, const Eigen::Vector2d& p) {
-  bool in = false;
-  for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
-    const Eigen::Vector2d& a = ring[i];
-    const Eigen::Vector2d& b = ring[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
-      in = !in;
-  }
-  return in;
-}
-
 /// Distance from every cell to the nearest cell whose centre lies inside a
 /// building footprint [m] (empty without footprints).
 std::vector<float> building_distance(const FreeGrid& g, const std::vector<std::vector<Eigen::Vector2d>>& rings) {
@@ -191,7 +181,7 @@ std::vector<float> building_distance(const FreeGrid& g, const std::vector<std::v
     const auto [x1, y1] = g.cell_of(box.max());
     for (int iy = std::max(0, y0); iy <= std::min(g.ny - 1, y1); ++iy)
       for (int ix = std::max(0, x0); ix <= std::min(g.nx - 1, x1); ++ix)
-        if (inside_ring(ring, g.centre(ix, iy))) inside[g.idx(ix, iy)] = 1;
+        if (detail::point_in_ring(ring, g.centre(ix, iy))) inside[g.idx(ix, iy)] = 1;
   }
   return distance_field(g, inside, false);
 }

@@ -441,14 +441,19 @@ void build_one(BuildingContext& B) {
 
 }  // namespace
 
+bool point_in_ring(const std::vector<Eigen::Vector2d>& r, const Eigen::Vector2d& p) {
+  bool in = false;
+  for (std::size_t i = 0, j = r.size() - 1; i < r.size(); j = i++) {
+    if ((r[i].y() > p.y()) != (r[j].y() > p.y()) &&
+        p.x() < (r[j].x() - r[i].x()) * (p.y() - r[i].y()) / (r[j].y() - r[i].y()) + r[i].x())
+      in = !in;
+  }
+  return in;
+}
+
 bool point_in_rings(const std::vector<std::vector<Eigen::Vector2d>>& rings, const Eigen::Vector2d& p) {
   bool in = false;
-  for (const auto& r : rings)
-    for (std::size_t i = 0, j = r.size() - 1; i < r.size(); j = i++) {
-      if ((r[i].y() > p.y()) != (r[j].y() > p.y()) &&
-          p.x() < (r[j].x() - r[i].x()) * (p.y() - r[i].y()) / (r[j].y() - r[i].y()) + r[i].x())
-        in = !in;
-    }
+  for (const auto& r : rings) in = in != point_in_ring(r, p);
   return in;
 }
 

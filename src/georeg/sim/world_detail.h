@@ -84,5 +84,7 @@ void add_clutter(const City& city, const std::vector<MapStreet>& streets, const 
 
 /// Point in polygon (even-odd over all rings).
 bool point_in_rings(const std::vector<std::vector<Eigen::Vector2d>>& rings, const Eigen::Vector2d& p);
+/// Point in one ring (even-odd crossing test).
+bool point_in_ring(const std::vector<Eigen::Vector2d>& ring, const Eigen::Vector2d& p);
 
 }  // namespace georeg::sim::detail
