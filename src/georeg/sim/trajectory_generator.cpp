@@ -136,7 +136,6 @@ void edt_1d(const std::vector<double>& f, std::vector<double>& d, int n, std::ve
   }
 }
 
-/// Distance [m] from every cell to the nearest blocked cell (grid border blocked).
 /// Distance from every cell centre to the nearest marked cell [m]; with
 /// `border_marked` the cells just outside the grid count as marked.
 std::vector<float> distance_field(const FreeGrid& g, const std::vector<char>& blocked, bool border_marked) {
@@ -455,11 +454,11 @@ Route plan_auto_route(const FlightConfig& c, const FlightEnvironment& env, Rng& 
     }
   }
   if (!g.building_dist.empty())
-    for (std::size_t cell : anchors)
-      spdlog::debug("{}: loop anchor at map ({:.0f}, {:.0f}), {:.1f} m from a building footprint", source,
-                    g.centre(static_cast<int>(cell % g.nx), static_cast<int>(cell / g.nx)).x(),
-                    g.centre(static_cast<int>(cell % g.nx), static_cast<int>(cell / g.nx)).y(),
-                    g.building_dist[cell]);
+    for (std::size_t cell : anchors) {
+      const Eigen::Vector2d at = g.centre(static_cast<int>(cell % g.nx), static_cast<int>(cell / g.nx));
+      spdlog::debug("{}: loop anchor at map ({:.0f}, {:.0f}), {:.1f} m from a building footprint", source, at.x(),
+                    at.y(), g.building_dist[cell]);
+    }
   if (anchors.size() < 2)
     throw InputError(source, InputError::field("flight.loop_radius_fraction"),
                      "the free space around the city centre is too small for a loop");
