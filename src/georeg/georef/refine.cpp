@@ -157,7 +157,7 @@ LocalMapRefinement refine_local_map(const odometry::LocalMap& W, const RefineInp
     return double(on) / double(n_points);
   };
   double inside = fraction_on_model(T_map_odom);
-  if (inside < cfg.min_points_in_model && out.position_tracked) {
+  if (inside < cfg.min_points_in_model && out.position_tracked && !out.initial_from_track) {
     // GNSS far off (a gross outlier): search around the tracked pose instead.
     const Eigen::Isometry3d& T_track = in.tracked_map_odom->second;
     const double inside_track = fraction_on_model(T_track);
