@@ -1,4 +1,5 @@
 #include "georeg/georef/grid_search.h"
+#include "georeg/georef/refine.h"
 
 #include <gtest/gtest.h>
 
@@ -234,20 +235,25 @@ TEST(GridSearch, PolishMovesOnlyTheReportedPoseNotTheAcceptance) {
   EXPECT_DOUBLE_EQ(plain.kappa_local, r.kappa_local);
 }
 
-// Why τ is 200, not 100 (AcceptanceConfig::tau): a correct local map among a
-// few small houses and much open ground — the NRW tile's suburbs — has κ
-// above 100 because the ground's surfels outweigh the few walls in S, yet
-// every direction is constrained and the pose is right. A corridor (the test
-// above) stays far above τ.
-TEST(GridSearch, FewSmallHousesAmongMuchGroundAreAcceptedAtTheDefaultTau) {
+// Why RefineConfig::tracked_tau is 200: a correct local map among a few small
+// houses and much open ground — the NRW tile's suburbs — has κ above τ = 100
+// because the ground's surfels outweigh the few walls in S, yet every
+// direction is constrained and the pose is right; alone it is rejected (τ),
+// agreeing with a tracked pose it is accepted (refine.cpp). A corridor (the
+// test above) stays far above both.
+TEST(GridSearch, FewSmallHousesAmongMuchGroundLieBetweenTauAndTrackedTau) {
   Scene s;
   s.boxes = {{7.0, 12.0, -12.0, -7.0, 4.0}, {-12.0, -7.0, 7.0, 12.0, 4.0}};  // 5 m x 5 m, 4 m high
   Fixture f;
   build(s, f, Vector3d(1.0, 0.5, 0.0));
   const auto r = georef::refine_local_map(f.model, f.hmap, f.input, {}, {}, {});
   std::printf("kappa local %.1f model %.1f s_W %.3f: %s\n", r.kappa_local, r.kappa_model, r.score, r.reason.c_str());
-  EXPECT_GT(std::max(r.kappa_local, r.kappa_model), 100.0);
-  ASSERT_TRUE(r.accepted) << r.reason;
+  const double kappa = std::max(r.kappa_local, r.kappa_model);
+  EXPECT_GT(kappa, georef::AcceptanceConfig{}.tau);
+  EXPECT_LT(kappa, georef::RefineConfig{}.tracked_tau);
+  EXPECT_FALSE(r.accepted);
+  EXPECT_NE(r.reason.find("slippage"), std::string::npos) << r.reason;
+  EXPECT_GT(r.score, georef::AcceptanceConfig{}.gamma);
   // As in RecoversLargeHorizontalOffsetAndAccepts: the right basin on this sparse toy scan.
   const Vector3d c = f.input.center_local;
   EXPECT_LT((r.T_ref * c - f.T_map_local_true * c).norm(), 0.25);

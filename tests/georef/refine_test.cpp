@@ -171,6 +171,35 @@ TEST(Refine, TrackedPoseFindsTheMapWhereGnssIsBeyondTheRadius) {
   EXPECT_FALSE(georef::refine_local_map(f.W, f.inputs, cfg, false).position_tracked);
 }
 
+TEST(Refine, KappaAboveTauIsAcceptedOnlyWhenTheBestPoseAgreesWithTheTrack) {
+  // RefineConfig::tracked_tau: a map whose κ is above τ but below tracked_tau
+  // is accepted only when its best pose agrees with the pose tracked from an
+  // earlier accepted map. Here τ is set below this box scene's κ (~20-30).
+  Flight f = flight();
+  georef::RefineConfig cfg;
+  cfg.acceptance.tau = 2.0;
+  cfg.tracked_tau = 1000.0;
+  const auto alone = georef::refine_local_map(f.W, f.inputs, cfg, false);
+  ASSERT_TRUE(alone.searched);
+  EXPECT_FALSE(alone.row.accepted);
+  EXPECT_NE(alone.row.reason.find("slippage"), std::string::npos) << alone.row.reason;
+  Eigen::Isometry3d T_track = f.T_map_odom;
+  T_track.translation() += Vector3d(0.05, -0.03, 0.0);
+  f.inputs.tracked_map_odom = std::pair{f.W.t_ref - 30.0, T_track};
+  const auto agree = georef::refine_local_map(f.W, f.inputs, cfg, false);
+  ASSERT_TRUE(agree.row.accepted) << agree.row.reason;
+  EXPECT_TRUE(agree.accepted_by_track);
+  EXPECT_GT(std::max(agree.row.kappa_local, agree.row.kappa_model), cfg.acceptance.tau);
+  EXPECT_LT((agree.row.p_world - truth_world(f)).norm(), 0.25);
+  // Not when the track points elsewhere, nor above tracked_tau.
+  georef::RefineConfig far = cfg;
+  far.tracked_agreement_m = 0.0;
+  EXPECT_FALSE(georef::refine_local_map(f.W, f.inputs, far, false).row.accepted);
+  georef::RefineConfig low = cfg;
+  low.tracked_tau = cfg.acceptance.tau;
+  EXPECT_FALSE(georef::refine_local_map(f.W, f.inputs, low, false).row.accepted);
+}
+
 TEST(Refine, GrossGnssOutlierSearchesAroundTheTrackedPose) {
   // GNSS 500 m off puts the local map outside the model: rejected as such
   // without a track, searched around the tracked pose with one.

@@ -168,12 +168,9 @@ void describe(V& v, GridSearchConfig& c) {
 
 struct AcceptanceConfig {
   double gamma = 0.8;    ///< s_W must exceed this ([P] III-D "s_W above gamma")
-  /// Both condition numbers must stay below this ([P] III-D "kappa below tau";
-  /// the paper gives no value). Tests: a box scene gives ~20-30, a few small
-  /// houses among much ground 120-140 (correct; the NRW suburbs' correct maps
-  /// reach ~350), a corridor ~1 400/inf, ground only ~6 000/inf; NRW maps that
-  /// slip (0.2-0.7 m off) have κ ≥ 650. docs/georef_sensitivity.md.
-  double tau = 200.0;
+  double tau = 100.0;    ///< both condition numbers must stay below this ([P] III-D "kappa below tau");
+                         ///< tests: a box scene gives ~20-30, a few small houses among much ground
+                         ///< 120-140 (RefineConfig::tracked_tau), a corridor ~1 400/inf, ground only ~6 000/inf
   SlippageConfig slippage;
 };
 template <class V>

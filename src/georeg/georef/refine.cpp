@@ -182,8 +182,8 @@ LocalMapRefinement refine_local_map(const odometry::LocalMap& W, const RefineInp
 
   RefinementResult r =
       refine_local_map(*in.model_surfels, *in.height_map, local, grid, cfg.plausibility, cfg.acceptance);
-  if (!r.accepted && out.position_tracked && !r.hypotheses.empty() && r.kappa_local < cfg.acceptance.tau &&
-      r.kappa_model < cfg.acceptance.tau && r.score > cfg.tracked_gamma) {
+  if (!r.accepted && out.position_tracked && !r.hypotheses.empty() && r.kappa_local < cfg.tracked_tau &&
+      r.kappa_model < cfg.tracked_tau && r.score > cfg.tracked_gamma) {
     const Eigen::Isometry3d& T_track = in.tracked_map_odom->second;
     const double d = (r.T_ref * W.center_odom - T_track * W.center_odom).norm();
     if (d <= cfg.tracked_agreement_m) {

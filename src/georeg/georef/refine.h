@@ -64,11 +64,19 @@ struct RefineConfig {
   double tracked_max_age_s = 60.0;  ///< use the tracked pose only this long after its local map [s]
   /// A best pose that agrees with the tracked one within tracked_agreement_m
   /// (at the local map's centre) needs only s_W > tracked_gamma (and both κ <
-  /// τ): two independent registrations joined by the odometry say the same.
+  /// tracked_tau, below): two independent registrations joined by the odometry say the same.
   /// Canyon flight: correct poses score s_W 0.75–0.82 there (facades off the
   /// model), wrong ones up to 0.73 but metres from the track.
   double tracked_gamma = 0.7;
   double tracked_agreement_m = 0.5;
+  /// ... and both κ < tracked_tau instead of τ (beyond [P]). Among small
+  /// houses and much open ground (the NRW tile's suburbs) correct local maps
+  /// reach κ 100–350, because the ground outweighs the few walls in S; maps
+  /// that really slip have κ ≥ 650. Alone they are too weak to trust (on the
+  /// vegetation site, whose walls come from ALS roof outlines, maps 0.4–0.8 m
+  /// off have κ 110–170), but one that agrees with the pose tracked from an
+  /// accepted κ < τ map is two independent registrations saying the same.
+  double tracked_tau = 200.0;
 };
 template <class V>
 void describe(V& v, RefineConfig& c) {
@@ -94,8 +102,11 @@ void describe(V& v, RefineConfig& c) {
   v.field("tracked_gamma", c.tracked_gamma,
           "plausibility threshold for a best pose that agrees with the tracked pose (beyond [P])").range(0.0, 1.0);
   v.field("tracked_agreement_m", c.tracked_agreement_m,
-          "agreement with the tracked pose at the local map's centre for tracked_gamma to apply [m]")
+          "agreement with the tracked pose at the local map's centre for tracked_gamma / tracked_tau to apply [m]")
       .range(0.0, 1e3);
+  v.field("tracked_tau", c.tracked_tau,
+          "slippage threshold for a best pose that agrees with the tracked pose (beyond [P]; >= acceptance.tau)")
+      .range(1.0, 1e12);
   v.field("min_points_in_model", c.min_points_in_model,
           "at its initial pose at least this fraction of the local map's points must lie on filled "
           "cells of the model height map; else rejected as outside the model's extent")
