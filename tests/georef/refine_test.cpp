@@ -364,3 +364,39 @@ TEST(Refine, LeverArmIsRemovedFromGnss) {
 }
 
 }  // namespace
+
+TEST(Refine, BackwardTrackAcceptsEarlierMapsThatALaterAcceptedOneAgreesWith) {
+  georef::RefineConfig cfg;
+  auto refinement = [&](double t, double kappa, double s_W, const Vector3d& shift) {
+    georef::LocalMapRefinement r;
+    r.searched = true;
+    r.row.t = t;
+    r.row.kappa_local = r.row.kappa_model = kappa;
+    r.row.score = s_W;
+    r.T_map_odom.translation() = shift;
+    return r;
+  };
+  const Vector3d c(10.0, 0.0, 0.0);
+  georef::BackwardTrack track(cfg);
+  track.rejected(0, refinement(1.0, 150.0, 0.9, Vector3d(0.1, 0.0, 0.0)), c);   // agrees: accepted later
+  track.rejected(1, refinement(2.0, 150.0, 0.9, Vector3d(2.0, 0.0, 0.0)), c);   // 2 m off the later one
+  track.rejected(2, refinement(3.0, 900.0, 0.9, Vector3d::Zero()), c);          // kappa >= tracked_tau
+  track.rejected(3, refinement(4.0, 150.0, 0.6, Vector3d::Zero()), c);          // s_W <= tracked_gamma
+  georef::LocalMapRefinement not_searched = refinement(5.0, 150.0, 0.9, Vector3d::Zero());
+  not_searched.searched = false;
+  track.rejected(4, not_searched, c);
+  georef::LocalMapRefinement acc = refinement(6.0, 50.0, 0.95, Vector3d::Zero());
+  acc.row.accepted = true;
+  EXPECT_EQ(track.accepted(acc), std::vector<std::size_t>{0});
+  EXPECT_TRUE(track.accepted(acc).empty());  // forgotten once handed on
+  // Too old, or switched off.
+  track.rejected(5, refinement(6.5, 150.0, 0.9, Vector3d::Zero()), c);
+  acc.row.t = 6.5 + cfg.tracked_max_age_s + 1.0;
+  EXPECT_TRUE(track.accepted(acc).empty());
+  georef::RefineConfig off = cfg;
+  off.track_backward = false;
+  georef::BackwardTrack none(off);
+  none.rejected(0, refinement(1.0, 150.0, 0.9, Vector3d::Zero()), c);
+  acc.row.t = 2.0;
+  EXPECT_TRUE(none.accepted(acc).empty());
+}

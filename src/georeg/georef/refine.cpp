@@ -184,9 +184,7 @@ LocalMapRefinement refine_local_map(const odometry::LocalMap& W, const RefineInp
       refine_local_map(*in.model_surfels, *in.height_map, local, grid, cfg.plausibility, cfg.acceptance);
   if (!r.accepted && out.position_tracked && !r.hypotheses.empty() && r.kappa_local < cfg.tracked_tau &&
       r.kappa_model < cfg.tracked_tau && r.score > cfg.tracked_gamma) {
-    const Eigen::Isometry3d& T_track = in.tracked_map_odom->second;
-    const double d = (r.T_ref * W.center_odom - T_track * W.center_odom).norm();
-    if (d <= cfg.tracked_agreement_m) {
+    if (poses_agree(r.T_ref, in.tracked_map_odom->second, W.center_odom, cfg.tracked_agreement_m)) {
       r.accepted = true;
       r.reason.clear();
       out.accepted_by_track = true;
@@ -238,6 +236,31 @@ LocalMapRefinement refine_local_map(const odometry::LocalMap& W, const RefineInp
     }
   }
   return out;
+}
+
+bool poses_agree(const Eigen::Isometry3d& T_a, const Eigen::Isometry3d& T_b, const Eigen::Vector3d& center_odom,
+                 double max_m) {
+  return (T_a * center_odom - T_b * center_odom).norm() <= max_m;
+}
+
+bool acceptable_with_track(const LocalMapRefinement& r, const RefineConfig& cfg) {
+  return r.searched && !r.row.accepted && r.row.kappa_local < cfg.tracked_tau &&
+         r.row.kappa_model < cfg.tracked_tau && r.row.score > cfg.tracked_gamma;
+}
+
+void BackwardTrack::rejected(std::size_t row, const LocalMapRefinement& r, const Eigen::Vector3d& center_odom) {
+  if (!config_.track_backward || !config_.track_position || !acceptable_with_track(r, config_)) return;
+  kept_.push_back({row, r.row.t, r.T_map_odom, center_odom});
+}
+
+std::vector<std::size_t> BackwardTrack::accepted(const LocalMapRefinement& r) {
+  std::vector<std::size_t> rows;
+  for (const Kept& k : kept_) {
+    if (!(r.row.t >= k.t && r.row.t - k.t <= config_.tracked_max_age_s)) continue;
+    if (poses_agree(k.T_map_odom, r.T_map_odom, k.center_odom, config_.tracked_agreement_m)) rows.push_back(k.row);
+  }
+  kept_.clear();
+  return rows;
 }
 
 void write_hypotheses_csv(const std::string& path, const std::vector<HypothesisRecord>& records) {

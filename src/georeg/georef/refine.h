@@ -77,6 +77,12 @@ struct RefineConfig {
   /// off have κ 110–170), but one that agrees with the pose tracked from an
   /// accepted κ < τ map is two independent registrations saying the same.
   double tracked_tau = 200.0;
+  /// The same agreement test backwards (batch runs only, beyond [P]): a
+  /// local map that the rules above reject but would accept with a track
+  /// (κ < tracked_tau, s_W > tracked_gamma) is accepted later when a map
+  /// accepted within tracked_max_age_s after it agrees with its best pose
+  /// (the first maps of a flight have no track yet).
+  bool track_backward = true;
 };
 template <class V>
 void describe(V& v, RefineConfig& c) {
@@ -104,6 +110,9 @@ void describe(V& v, RefineConfig& c) {
   v.field("tracked_agreement_m", c.tracked_agreement_m,
           "agreement with the tracked pose at the local map's centre for tracked_gamma / tracked_tau to apply [m]")
       .range(0.0, 1e3);
+  v.field("track_backward", c.track_backward,
+          "batch runs: accept an earlier rejected local map that would pass with a track (kappa < tracked_tau, "
+          "s_W > tracked_gamma) when a later accepted one agrees with its best pose (beyond [P])");
   v.field("tracked_tau", c.tracked_tau,
           "slippage threshold for a best pose that agrees with the tracked pose (beyond [P]; >= acceptance.tau)")
       .range(1.0, 1e12);
@@ -183,6 +192,37 @@ struct LocalMapRefinement {
 /// hypothesis and the records for plotting.
 LocalMapRefinement refine_local_map(const odometry::LocalMap& local_map, const RefineInputs& inputs,
                                     const RefineConfig& config, bool debug = false);
+
+/// Whether the best poses of two refinements of local maps agree: their
+/// T_map_odom put the map's centre (odom frame) within `max_m` of each other.
+bool poses_agree(const Eigen::Isometry3d& T_map_odom_a, const Eigen::Isometry3d& T_map_odom_b,
+                 const Eigen::Vector3d& center_odom, double max_m);
+
+/// A rejected refinement that a tracked pose could accept (RefineConfig::
+/// tracked_gamma / tracked_tau): searched, both κ < tracked_tau, s_W > tracked_gamma.
+bool acceptable_with_track(const LocalMapRefinement& r, const RefineConfig& config);
+
+/// RefineConfig::track_backward over a flight's refinements in time order:
+/// keeps the rejected ones a track could accept, and hands them to the next
+/// accepted one that agrees with them (within tracked_max_age_s).
+class BackwardTrack {
+ public:
+  explicit BackwardTrack(const RefineConfig& config) : config_(config) {}
+  /// A rejected refinement, `row` its index in the caller's rows; kept when acceptable_with_track.
+  void rejected(std::size_t row, const LocalMapRefinement& r, const Eigen::Vector3d& center_odom);
+  /// An accepted refinement: the kept rows it vouches for; forgets every kept one.
+  std::vector<std::size_t> accepted(const LocalMapRefinement& r);
+
+ private:
+  struct Kept {
+    std::size_t row;
+    double t;
+    Eigen::Isometry3d T_map_odom;
+    Eigen::Vector3d center_odom;
+  };
+  RefineConfig config_;
+  std::vector<Kept> kept_;
+};
 
 /// Writes the per-hypothesis records as CSV (local_map, t_ref, dx, dy, dyaw_deg,
 /// init x y, x y z, yaw_deg, s_W, kappa_local, kappa_model, merged, best, accepted).

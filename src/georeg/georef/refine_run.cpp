@@ -77,6 +77,7 @@ RefineRunSummary run_refine(const io::Dataset& ds, const model::BuiltModel& mode
                     options.quiet);
   std::size_t scans = 0;
   std::vector<double> ms;
+  BackwardTrack backward(cfg.refine);  // RefineConfig::track_backward
   odometry::RunCallbacks cb;
   cb.on_scan = [&](const odometry::ScanOdometry& o) {
     if (writer) writer->write_scan(o);
@@ -96,6 +97,16 @@ RefineRunSummary run_refine(const io::Dataset& ds, const model::BuiltModel& mode
       ++sum.accepted;
       in.tracked_yaw_map_odom = yaw_of(r.T_map_odom.linear());  // RefineConfig::track_yaw
       in.tracked_map_odom = std::pair{r.row.t, r.T_map_odom};    // RefineConfig::track_position
+      for (std::size_t i : backward.accepted(r)) {  // earlier maps this one vouches for
+        io::RefinedGnssRow& old = sum.rows[i];
+        spdlog::debug("local map at t {:.2f} accepted by the later one at t {:.2f}", old.t, r.row.t);
+        old.accepted = true;
+        old.reason.clear();
+        ++sum.accepted;
+        ++sum.accepted_backward;
+      }
+    } else {
+      backward.rejected(sum.rows.size(), r, m.center_odom);
     }
     if (r.row.n_hypotheses > 0) ms.push_back(r.row.search_ms);
     sum.rows.push_back(std::move(r.row));
@@ -127,9 +138,10 @@ std::string refine_summary_text(const RefineRunSummary& s) {
   }
   std::string out;
   char buf[256];
-  std::snprintf(buf, sizeof buf, "local maps: %zu, accepted %zu (%.1f %%), median search %.0f ms per local map%s\n",
+  std::snprintf(buf, sizeof buf,
+                "local maps: %zu, accepted %zu (%.1f %%; %zu by a later map), median search %.0f ms per local map%s\n",
                 s.rows.size(), s.accepted, s.rows.empty() ? 0.0 : 100.0 * double(s.accepted) / double(s.rows.size()),
-                s.median_search_ms, s.reused_odometry ? " (odometry.tum reused)" : "");
+                s.accepted_backward, s.median_search_ms, s.reused_odometry ? " (odometry.tum reused)" : "");
   out += buf;
   for (const auto& [why, n] : reasons) {
     std::snprintf(buf, sizeof buf, "  rejected %zu: %s\n", n, why.c_str());

@@ -25,6 +25,7 @@ struct RefineRunOptions {
 struct RefineRunSummary {
   std::vector<io::RefinedGnssRow> rows;
   std::size_t accepted = 0;
+  std::size_t accepted_backward = 0;     ///< of those, by a later map (RefineConfig::track_backward)
   bool reused_odometry = false;          ///< local maps rebuilt from OUT/odometry.tum
   odometry::RunSummary odometry;
   double median_search_ms = 0.0;         ///< over local maps whose search ran

@@ -209,6 +209,7 @@ std::string run_summary_json(const RunResult& r, const RunConfig& cfg, const std
                    {"path_length_m", o.path_length_m}, {"median_scan_ms", o.median_scan_ms}};
   j["refine"] = {{"local_maps", r.refine.rows.size()},
                  {"accepted", r.refine.accepted},
+                 {"accepted_backward", r.refine.accepted_backward},
                  {"median_search_ms", r.refine.median_search_ms}};
   j["optimize"] = {{"trajectory_tum", r.optimize.refined ? "refined" : "raw_gnss"},
                    {"gnss_rejected_raw_mode", r.optimize.raw ? r.optimize.raw->gnss_rejected : 0}};
