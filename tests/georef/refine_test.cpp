@@ -87,6 +87,14 @@ const Flight& flight() {
 
 Vector3d truth_world(const Flight& f) { return f.T_map_body_ref.translation() + f.origin; }
 
+// The true T_map_odom shifted by 5 cm, as the odometry would carry it from an
+// earlier accepted local map.
+Eigen::Isometry3d track_near_truth(const Flight& f) {
+  Eigen::Isometry3d T_track = f.T_map_odom;
+  T_track.translation() += Vector3d(0.05, -0.03, 0.0);
+  return T_track;
+}
+
 TEST(Refine, RecoversGnssOffsetAndHeightAndAccepts) {
   const Flight& f = flight();
   georef::RefineConfig cfg;
@@ -143,8 +151,7 @@ TEST(Refine, TrackedPoseFindsTheMapWhereGnssIsBeyondTheRadius) {
   const auto alone = georef::refine_local_map(f.W, f.inputs, cfg, false);
   EXPECT_FALSE(alone.position_tracked);
   EXPECT_FALSE(alone.row.accepted && (alone.row.p_world - truth_world(f)).norm() < 0.5) << alone.row.reason;
-  Eigen::Isometry3d T_track = f.T_map_odom;
-  T_track.translation() += Vector3d(0.05, -0.03, 0.0);
+  const Eigen::Isometry3d T_track = track_near_truth(f);
   f.inputs.tracked_map_odom = std::pair{f.W.t_ref - 30.0, T_track};
   const auto tracked = georef::refine_local_map(f.W, f.inputs, cfg, false);
   EXPECT_TRUE(tracked.position_tracked);
@@ -183,8 +190,7 @@ TEST(Refine, KappaAboveTauIsAcceptedOnlyWhenTheBestPoseAgreesWithTheTrack) {
   ASSERT_TRUE(alone.searched);
   EXPECT_FALSE(alone.row.accepted);
   EXPECT_NE(alone.row.reason.find("slippage"), std::string::npos) << alone.row.reason;
-  Eigen::Isometry3d T_track = f.T_map_odom;
-  T_track.translation() += Vector3d(0.05, -0.03, 0.0);
+  const Eigen::Isometry3d T_track = track_near_truth(f);
   f.inputs.tracked_map_odom = std::pair{f.W.t_ref - 30.0, T_track};
   const auto agree = georef::refine_local_map(f.W, f.inputs, cfg, false);
   ASSERT_TRUE(agree.row.accepted) << agree.row.reason;
@@ -209,8 +215,7 @@ TEST(Refine, GrossGnssOutlierSearchesAroundTheTrackedPose) {
   const auto alone = georef::refine_local_map(f.W, f.inputs, cfg, false);
   EXPECT_FALSE(alone.row.accepted);
   EXPECT_NE(alone.row.reason.find("outside the model"), std::string::npos) << alone.row.reason;
-  Eigen::Isometry3d T_track = f.T_map_odom;
-  T_track.translation() += Vector3d(0.05, -0.03, 0.0);
+  const Eigen::Isometry3d T_track = track_near_truth(f);
   f.inputs.tracked_map_odom = std::pair{f.W.t_ref - 10.0, T_track};
   const auto tracked = georef::refine_local_map(f.W, f.inputs, cfg, false);
   EXPECT_TRUE(tracked.initial_from_track);
