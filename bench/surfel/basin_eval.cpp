@@ -137,7 +137,8 @@ void basin_pose_error(const Eigen::Isometry3d& A, const Eigen::Isometry3d& B, co
 // georef::refine_local_map's registration of ONE hypothesis (grid_search.cpp):
 // level by level, coarse levels with the coarse LM / neighbourhood, the finest
 // with registration.lm and fine_plane_ratio (grid_search_level_config), no
-// information matrix (only the kept hypothesis gets one); a skipped level keeps the pose.
+// information matrix (only the kept hypothesis gets one); a skipped level, or one
+// grid_search_level_kept drops, keeps the pose.
 georeg::surfel::RegistrationResult basin_grid_search_registration(const georeg::surfel::SurfelMap& model,
                                                                   const georeg::surfel::SurfelMap& local,
                                                                   const Eigen::Isometry3d& T_init,
@@ -157,7 +158,7 @@ georeg::surfel::RegistrationResult basin_grid_search_registration(const georeg::
             ? georeg::surfel::register_points_to_surfels(model, *fine_points, acc.T_model_scene, cfg)
             : georeg::surfel::register_surfels(model, local, acc.T_model_scene, cfg,
                                                georeg::surfel::Information::kSkip);  // as the grid search
-    if (r.iterations > 0) {
+    if (georeg::georef::grid_search_level_kept(grid, cells, li, acc.T_model_scene, r)) {
       r.iterations += acc.iterations;
       acc = std::move(r);
     }

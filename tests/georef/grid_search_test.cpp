@@ -258,3 +258,20 @@ TEST(GridSearch, FewSmallHousesAmongMuchGroundLieBetweenTauAndTrackedTau) {
   const Vector3d c = f.input.center_local;
   EXPECT_LT((r.T_ref * c - f.T_map_local_true * c).norm(), 0.25);
 }
+
+TEST(GridSearch, AFinerLevelThatMovesThePoseFarIsDropped) {
+  georef::GridSearchConfig grid;  // max_level_shift_cells 2
+  const std::vector<double> cells{4.0, 2.0, 1.0};
+  const Eigen::Isometry3d T0 = Eigen::Isometry3d::Identity();
+  surfel::RegistrationResult r;
+  r.iterations = 3;
+  r.T_model_scene.translation() = Vector3d(3.9, 0.0, 0.0);
+  EXPECT_TRUE(georef::grid_search_level_kept(grid, cells, 2, T0, r));   // <= 2 x 2 m
+  r.T_model_scene.translation() = Vector3d(0.0, 0.0, 4.1);
+  EXPECT_FALSE(georef::grid_search_level_kept(grid, cells, 2, T0, r));  // > 2 x 2 m
+  EXPECT_TRUE(georef::grid_search_level_kept(grid, cells, 0, T0, r));   // the coarsest may move anywhere
+  grid.max_level_shift_cells = 0.0;
+  EXPECT_TRUE(georef::grid_search_level_kept(grid, cells, 2, T0, r));   // no limit
+  r.iterations = 0;
+  EXPECT_FALSE(georef::grid_search_level_kept(grid, cells, 2, T0, r));  // a skipped level never replaces
+}

@@ -126,7 +126,8 @@ TEST(Refine, RecoversGnssOffsetAndHeightAndAccepts) {
   ASSERT_EQ(r.hypotheses.size(), r.n_unique);
   ASSERT_GT(r.hypotheses.size(), 1u);
   EXPECT_TRUE(r.hypotheses[0].best && r.hypotheses[0].accepted);
-  EXPECT_EQ(r.hypotheses[0].p_world, r.row.p_world);
+  // The record is the minimum; the row carries it after the polish (grid_search.h).
+  EXPECT_LE((r.hypotheses[0].p_world - r.row.p_world).norm(), cfg.grid.polish_max_shift_m);
   for (std::size_t i = 1; i < r.hypotheses.size(); ++i) {
     EXPECT_FALSE(r.hypotheses[i].best);
     EXPECT_LE(r.hypotheses[i].s_W, r.hypotheses[0].s_W);

@@ -115,6 +115,14 @@ Eigen::Vector3d offset_to(const Eigen::Isometry3d& T_init, const Eigen::Vector3d
   return {t.x(), t.y(), dyaw};
 }
 
+bool grid_search_level_kept(const GridSearchConfig& grid, const std::vector<double>& cells, std::size_t level,
+                            const Eigen::Isometry3d& T_before, const surfel::RegistrationResult& r) {
+  if (r.iterations == 0) return false;
+  if (level == 0 || !(grid.max_level_shift_cells > 0.0) || level > cells.size()) return true;
+  const double moved = (r.T_model_scene.translation() - T_before.translation()).norm();
+  return moved <= grid.max_level_shift_cells * cells[level - 1];
+}
+
 surfel::RegistrationConfig grid_search_level_config(const GridSearchConfig& grid, const std::vector<double>& cells,
                                                    std::size_t level) {
   surfel::RegistrationConfig cfg = grid.registration;
@@ -204,8 +212,11 @@ RefinementResult refine_local_map(const surfel::SurfelMap& model_surfels, const 
                                                               surfel::Information::kSkip);
       // A skipped level (too few associations) leaves the pose and the result
       // of the previous level, as within one coarse-to-fine registration.
+      // So does a level that moved it too far (grid_search_level_kept).
+      const bool kept = grid_search_level_kept(grid, cells, li, acc.T_model_scene, r);
+      if (!kept && r.iterations > 0 && !r.levels.empty()) r.levels.back().skipped = true;
       r.levels.insert(r.levels.begin(), acc.levels.begin(), acc.levels.end());
-      if (r.iterations == 0) {
+      if (!kept) {
         acc.levels = std::move(r.levels);
         return;
       }

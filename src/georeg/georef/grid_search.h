@@ -89,7 +89,19 @@ struct GridSearchConfig {
   surfel::Neighbourhood coarse_neighbourhood = surfel::Neighbourhood::kCells8;
   /// Finest level: point-to-plane weighting of planar model surfels
   /// (surfel::AssociationConfig::plane_ratio; 0 = D2D as on the coarse levels).
-  double fine_plane_ratio = 0.0;
+  /// D2D's in-plane terms (a plane's cell means move with the grid, not with
+  /// the plane) leave small local minima along weakly constrained directions:
+  /// on the NRW tile's suburban maps one hypothesis came back to the
+  /// registration from the true pose in 74 % / 87 % of 400 trials (≤ 1.5 m,
+  /// 5°) with 0, in 98 % / 100 % with 0.05 (with max_level_shift_cells), in 15
+  /// instead of 22 iterations; refined poses as accurate (docs/results.md).
+  double fine_plane_ratio = 0.05;
+  /// A finer level that moves the pose by more than this many cells of the
+  /// previous (coarser) level is dropped: that level's result, not the coarse
+  /// one's, is then the outlier (e.g. a sparse map whose finest-level pairs are
+  /// all walls, letting point-to-plane slide along them: the georef tests' toy
+  /// scene slid 3.7 m from the true pose without this). 0 = no limit.
+  double max_level_shift_cells = 2.0;
   /// Polish of the kept pose (beyond [P]): after s_W has picked the best
   /// minimum, one more finest-level registration from it in which every model
   /// plane counts about the same (surfel::PlaneBalanceConfig::exponent α) and
@@ -140,6 +152,9 @@ void describe(V& v, GridSearchConfig& c) {
             "Levenberg-Marquardt of the coarse levels (only has to reach the next level's basin)");
   v.field("coarse_neighbourhood", c.coarse_neighbourhood,
           "candidate model cells on the coarse levels: cells27 (MARS) or cells8 (nearest 2x2x2, ~3x faster, finds other local minima)");
+  v.field("max_level_shift_cells", c.max_level_shift_cells,
+          "a finer level moving the pose by more than this many cells of the previous level is dropped (0 = no limit)")
+      .range(0.0, 1e6);
   v.field("fine_plane_ratio", c.fine_plane_ratio,
           "finest level: only the normal distance to planar model surfels (lambda0 <= ratio * lambda1) "
           "counts; 0 = D2D").range(0.0, 1.0);
@@ -245,6 +260,12 @@ std::vector<Eigen::Vector3d> grid_offsets(const GridSearchConfig& config, bool s
 /// T_hyp = shift(dx, dy) · rotation dyaw about the local map centre · T_init.
 Eigen::Isometry3d apply_offset(const Eigen::Isometry3d& T_map_local_init, const Eigen::Vector3d& center_local,
                                const Eigen::Vector3d& offset);
+
+/// Whether level `level`'s registration `r`, started at T_before, replaces
+/// the previous level's pose: it ran (an iteration) and moved the pose by at
+/// most max_level_shift_cells × cells[level − 1] (any move on the coarsest).
+bool grid_search_level_kept(const GridSearchConfig& grid, const std::vector<double>& cells, std::size_t level,
+                            const Eigen::Isometry3d& T_before, const surfel::RegistrationResult& r);
 
 /// The registration of one grid-search level `level` of `cells` (coarse →
 /// fine): coarse levels with coarse_lm, coarse_neighbourhood and
