@@ -13,6 +13,11 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
 
+// RefineConfig::tracked_gamma / tracked_tau: what a best pose that agrees with a track must still meet.
+bool within_track_thresholds(double kappa_local, double kappa_model, double s_W, const RefineConfig& cfg) {
+  return kappa_local < cfg.tracked_tau && kappa_model < cfg.tracked_tau && s_W > cfg.tracked_gamma;
+}
+
 io::RefinedGnssRow rejected_row(double t, std::string reason) {
   io::RefinedGnssRow r;  // NaN pose, scores and kappas: nothing was computed
   r.t = t;
@@ -182,8 +187,8 @@ LocalMapRefinement refine_local_map(const odometry::LocalMap& W, const RefineInp
 
   RefinementResult r =
       refine_local_map(*in.model_surfels, *in.height_map, local, grid, cfg.plausibility, cfg.acceptance);
-  if (!r.accepted && out.position_tracked && !r.hypotheses.empty() && r.kappa_local < cfg.tracked_tau &&
-      r.kappa_model < cfg.tracked_tau && r.score > cfg.tracked_gamma) {
+  if (!r.accepted && out.position_tracked && !r.hypotheses.empty() &&
+      within_track_thresholds(r.kappa_local, r.kappa_model, r.score, cfg)) {
     if (poses_agree(r.T_ref, in.tracked_map_odom->second, W.center_odom, cfg.tracked_agreement_m)) {
       r.accepted = true;
       r.reason.clear();
@@ -244,8 +249,7 @@ bool poses_agree(const Eigen::Isometry3d& T_a, const Eigen::Isometry3d& T_b, con
 }
 
 bool acceptable_with_track(const LocalMapRefinement& r, const RefineConfig& cfg) {
-  return r.searched && !r.row.accepted && r.row.kappa_local < cfg.tracked_tau &&
-         r.row.kappa_model < cfg.tracked_tau && r.row.score > cfg.tracked_gamma;
+  return r.searched && !r.row.accepted && within_track_thresholds(r.row.kappa_local, r.row.kappa_model, r.row.score, cfg);
 }
 
 void BackwardTrack::rejected(std::size_t row, const LocalMapRefinement& r, const Eigen::Vector3d& center_odom) {
