@@ -61,14 +61,21 @@ World focus_canyon_world() {
   return w;
 }
 
-TEST(RouteFocus, CanyonPointsLieInTheStreetBetweenTheBlocksMostBlockedFirst) {
-  const World w = focus_canyon_world();
-  const RayCaster caster(w);
+// The canyon search of both canyon tests: 2 m cells, 3 points 12 m apart, over the world's ±48 m.
+RouteFocusConfig focus_canyon_config() {
   RouteFocusConfig c;
   c.canyon_cell_m = 2.0;
   c.canyon_points = 3;
   c.canyon_separation_m = 12.0;
-  const Eigen::AlignedBox2d area(Eigen::Vector2d(-48, -48), Eigen::Vector2d(48, 48));
+  return c;
+}
+Eigen::AlignedBox2d focus_canyon_area() { return {Eigen::Vector2d(-48, -48), Eigen::Vector2d(48, 48)}; }
+
+TEST(RouteFocus, CanyonPointsLieInTheStreetBetweenTheBlocksMostBlockedFirst) {
+  const World w = focus_canyon_world();
+  const RayCaster caster(w);
+  const RouteFocusConfig c = focus_canyon_config();
+  const Eigen::AlignedBox2d area = focus_canyon_area();
   const double clearance = 2.5, height = 10.0;
   const auto pts = canyon_points(caster, area, height, clearance, c, 10.0, 96, 0.15);
   ASSERT_EQ(pts.size(), 3u);
@@ -96,11 +103,8 @@ TEST(RouteFocus, CanyonPointsLieInTheStreetBetweenTheBlocksMostBlockedFirst) {
 TEST(RouteFocus, CanyonPointsKeepNearTheGivenFootprints) {
   const World w = focus_canyon_world();
   const RayCaster caster(w);
-  RouteFocusConfig c;
-  c.canyon_cell_m = 2.0;
-  c.canyon_points = 3;
-  c.canyon_separation_m = 12.0;
-  const Eigen::AlignedBox2d area(Eigen::Vector2d(-48, -48), Eigen::Vector2d(48, 48));
+  const RouteFocusConfig c = focus_canyon_config();
+  const Eigen::AlignedBox2d area = focus_canyon_area();
   const std::vector<std::vector<Eigen::Vector2d>> left = {{{-30, -20}, {-6, -20}, {-6, 20}, {-30, 20}}};
   EXPECT_DOUBLE_EQ(distance_to_footprints(left, Eigen::Vector2d(-10, 0)), 0.0);  // inside
   EXPECT_NEAR(distance_to_footprints(left, Eigen::Vector2d(0, 0)), 6.0, 1e-12);
