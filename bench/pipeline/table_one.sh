@@ -8,6 +8,8 @@
 #   a SCENARIO may be a scenario YAML file, e.g. bench/pipeline/nrw-campus.yaml:
 #   its row is named after the file)
 # GEOREG=path/to/georeg overrides the binary (default build/release/apps/georeg/georeg).
+# SIM_ARGS="--set key=value ..." is passed to `georeg simulate` (e.g. the floor experiment of docs/results.md:
+# SIM_ARGS="--set world.wall_offset_min_m=0 --set world.wall_offset_max_m=0", every facade on its LoD2 plane).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 georeg=${GEOREG:-build/release/apps/georeg/georeg}
@@ -21,7 +23,8 @@ for scenario in "${scenarios[@]}"; do
   s=$(basename "$scenario" .yaml)
   data="$work/$s/flight" model="$work/$s/model" result="$work/$s/result"
   if [ ! -f "$data/simulation_summary.json" ]; then
-    "$georeg" -q simulate --scenario "$scenario" --out "$data" > "$work/$s.simulate.log"
+    # shellcheck disable=SC2086  # SIM_ARGS is a list of words
+    "$georeg" -q simulate --scenario "$scenario" --out "$data" ${SIM_ARGS:-} > "$work/$s.simulate.log"
   fi
   if [ ! -f "$model/model.georeg" ]; then
     # CityGML + DEM; the ALS file only when there is no CityGML (the vegetation

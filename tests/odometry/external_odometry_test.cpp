@@ -44,7 +44,10 @@ TEST(ExternalOdometry, PosesKeyframesAndDeskewFromTheTrajectory) {
   sensors::Trajectory poses;
   for (int k = 0; k <= 60; ++k) poses.push_back(stamped(m.pose(0.05 * k), 0.05 * k));
   const auto imu = m.imu_samples(0.0, 3.0, 200.0);
-  ExternalOdometry ext(poses, "ext.tum", {}, KeyframeConfig{}, ScanPreparationConfig{}, true, T_bl, imu);
+  KeyframeConfig kc;  // every metre / 5 deg: the 9 m test flight crosses many keyframes
+  kc.min_translation_m = 1.0;
+  kc.min_rotation_deg = 5.0;
+  ExternalOdometry ext(poses, "ext.tum", {}, kc, ScanPreparationConfig{}, true, T_bl, imu);
   test::LidarSpec spec;
   std::size_t keyframes = 0;
   Eigen::Isometry3d T_kf = Eigen::Isometry3d::Identity();

@@ -23,13 +23,25 @@ std::vector<Eigen::Vector3f> floor_points() {
 }
 
 TEST(KeyframeMap, ThresholdsOnTranslationAndRotation) {
-  KeyframeConfig c;  // 1 m, 5 deg
+  KeyframeConfig c;
+  c.min_translation_m = 1.0;
+  c.min_rotation_deg = 5.0;
   EXPECT_FALSE(is_new_keyframe(pose(0, 0), pose(0.99, 4.9), c));
   EXPECT_TRUE(is_new_keyframe(pose(0, 0), pose(1.0, 0), c));
   EXPECT_TRUE(is_new_keyframe(pose(0, 0), pose(0, 5.001), c));
   EXPECT_TRUE(is_new_keyframe(pose(3, 90), pose(3, 84.9), c));
   c.min_translation_m = 2.0;
   EXPECT_FALSE(is_new_keyframe(pose(0, 0), pose(1.5, 0), c));
+}
+
+TEST(KeyframeMap, DefaultsIgnoreAHoverYawButNotALongerMove) {
+  // A 360-degree sensor sees the same scene after an in-place yaw: a turn of
+  // up to 30 deg is no keyframe, and neither is less than 5 m of flight.
+  const KeyframeConfig d;
+  EXPECT_FALSE(is_new_keyframe(pose(0, 0), pose(0, 29.9), d));
+  EXPECT_FALSE(is_new_keyframe(pose(0, 0), pose(4.99, 0), d));
+  EXPECT_TRUE(is_new_keyframe(pose(0, 0), pose(0, 30.1), d));
+  EXPECT_TRUE(is_new_keyframe(pose(0, 0), pose(5.0, 0), d));
 }
 
 TEST(KeyframeMap, WindowHoldsTheLastKeyframesAndRebuilds) {

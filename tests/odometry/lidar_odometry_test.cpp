@@ -18,9 +18,16 @@
 namespace georeg::odometry {
 namespace {
 
+// The defaults with keyframes every metre / 5 deg: the test flights are a few
+// metres long and must cross several keyframes (the default is 5 m / 30 deg).
 // A named config (GCC 12 -O3 warns spuriously about a temporary's vector).
-const OdometryConfig& default_config() {
-  static const OdometryConfig c;
+const OdometryConfig& short_flight_config() {
+  static const OdometryConfig c = [] {
+    OdometryConfig o;
+    o.keyframes.min_translation_m = 1.0;
+    o.keyframes.min_rotation_deg = 5.0;
+    return o;
+  }();
   return c;
 }
 
@@ -55,7 +62,7 @@ Eigen::Isometry3d relative(const Eigen::Isometry3d& T0, const Eigen::Isometry3d&
 
 TEST(LidarOdometry, FollowsASyntheticFlight) {
   Flight f;
-  LidarOdometry odo(default_config(), f.T_bl, f.imu);
+  LidarOdometry odo(short_flight_config(), f.T_bl, f.imu);
   const std::size_t n = 30;
   Eigen::Isometry3d T_est0 = Eigen::Isometry3d::Identity();
   double max_err = 0.0, max_rot = 0.0;
@@ -65,7 +72,7 @@ TEST(LidarOdometry, FollowsASyntheticFlight) {
   Eigen::Isometry3d T_kf_true = f.motion.pose(f.t_first);
   for (std::size_t k = 1; k < n; ++k) {
     const Eigen::Isometry3d T = f.motion.pose(f.t_first + 0.1 * static_cast<double>(k));
-    if (is_new_keyframe(T_kf_true, T, default_config().keyframes)) {
+    if (is_new_keyframe(T_kf_true, T, short_flight_config().keyframes)) {
       ++keyframes_true;
       T_kf_true = T;
     }
@@ -121,7 +128,7 @@ TEST(LidarOdometry, FollowsASyntheticFlight) {
 
 TEST(LidarOdometry, RelativePoseToThePreviousKeyframeAndItsCovariance) {
   Flight f;
-  LidarOdometry odo(default_config(), f.T_bl, f.imu);
+  LidarOdometry odo(short_flight_config(), f.T_bl, f.imu);
   std::vector<ScanOdometry> out;
   for (std::size_t k = 0; k < 12; ++k) out.push_back(odo.process(f.scan(k)).odom);
   for (std::size_t k = 1; k < out.size(); ++k) {
@@ -144,7 +151,7 @@ TEST(LidarOdometry, RelativePoseToThePreviousKeyframeAndItsCovariance) {
 
 TEST(LidarOdometry, CleanUpCountsNonFinitePointsAndSkipsEmptyScans) {
   Flight f;
-  LidarOdometry odo(default_config(), f.T_bl, f.imu);
+  LidarOdometry odo(short_flight_config(), f.T_bl, f.imu);
   ProcessedScan first;
   for (std::size_t k = 0; k < 10; ++k) {
     ProcessedScan p = odo.process(f.scan(k));
@@ -182,7 +189,7 @@ TEST(LidarOdometry, CleanUpCountsNonFinitePointsAndSkipsEmptyScans) {
 
 TEST(LidarOdometry, TimeGoingBackwardsIsAnInputError) {
   Flight f;
-  LidarOdometry odo(default_config(), f.T_bl, f.imu);
+  LidarOdometry odo(short_flight_config(), f.T_bl, f.imu);
   odo.process(f.scan(3));
   try {
     odo.process(f.scan(2));
@@ -198,14 +205,14 @@ TEST(LidarOdometry, TimeGoingBackwardsIsAnInputError) {
 TEST(LidarOdometry, MissingImuGapsAndScansOutsideTheImuSpan) {
   Flight f;
   const std::vector<sensors::ImuSample> none;
-  LidarOdometry no_imu(default_config(), f.T_bl, none);
+  LidarOdometry no_imu(short_flight_config(), f.T_bl, none);
   EXPECT_THROW(no_imu.process(f.scan(0)), InputError);
 
   // IMU only from 0.5 s: the earlier scans are skipped (counted by the caller), later ones work.
   std::vector<sensors::ImuSample> late;
   for (const auto& s : f.imu)
     if (s.t >= 0.5) late.push_back(s);
-  LidarOdometry odo(default_config(), f.T_bl, late);
+  LidarOdometry odo(short_flight_config(), f.T_bl, late);
   const ProcessedScan p0 = odo.process(f.scan(0));
   EXPECT_TRUE(p0.skipped);
   EXPECT_EQ(p0.reason, SkipReason::kOutsideImu);
@@ -215,7 +222,7 @@ TEST(LidarOdometry, MissingImuGapsAndScansOutsideTheImuSpan) {
   std::vector<sensors::ImuSample> gap;
   for (const auto& s : f.imu)
     if (s.t < 0.62 || s.t > 0.82) gap.push_back(s);
-  LidarOdometry odo2(default_config(), f.T_bl, gap);
+  LidarOdometry odo2(short_flight_config(), f.T_bl, gap);
   odo2.process(f.scan(3));  // t = 0.5
   try {
     odo2.process(f.scan(4));  // t = 0.6 .. 0.7 crosses the gap

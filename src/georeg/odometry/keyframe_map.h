@@ -33,8 +33,18 @@ struct KeyframeConfig {
     map.cell_sizes_m = {2.0, 1.0};
     map.min_points = 10;
   }
-  double min_translation_m = 1.0;   ///< new keyframe after moving this far since the last one [m]
-  double min_rotation_deg = 5.0;    ///< ... or turning this much [deg]
+  /// Keyframe spacing: every keyframe adds one registration's error to the
+  /// chain that later scans hang from (d_o, [P] III-E), so fewer keyframes
+  /// drift less; the window of K keyframes then spans K · 5 m. A 360° × 90°
+  /// sensor (OS-0) sees the same scene after an in-place yaw, so a turn alone
+  /// needs no keyframe: at 5° a 37°/s hover-yaw made every second scan a
+  /// keyframe, flushed the window within 2 s and let a weakly constrained
+  /// pose slide 0.4 m. 1 m / 5° → 5 m / 30° (session 12, `georeg odometry`
+  /// on 8 simulated flights): ATE campus 0.041 → 0.015 m, canyon 0.060 →
+  /// 0.027, vegetation 0.177 → 0.073, NRW campus 0.075 → 0.022, NRW canyon
+  /// 0.085 → 0.030 (docs/architecture.md, odometry).
+  double min_translation_m = 5.0;   ///< new keyframe after moving this far since the last one [m]
+  double min_rotation_deg = 30.0;   ///< ... or turning this much [deg]
   int window = 10;                  ///< K: the registration map holds the last K keyframes
   int slack = 5;                    ///< up to K + slack keyframes before a rebuild from the last K
   double voxel_m = 0.1;             ///< keyframe points are voxel-filtered to this [m] (0 = all)
