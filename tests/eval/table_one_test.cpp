@@ -94,6 +94,7 @@ TEST(TableOne, EveryColumnFromAHandMadeResult) {
   EXPECT_NEAR(t.optimised_refined.rmse_m, 0.1, 1e-9);
   EXPECT_EQ(t.optimised_refined.n, 10u);
   EXPECT_NEAR(t.refined.rmse_m, std::sqrt((0.04 + 0.64) / 2.0), 1e-9);
+  EXPECT_NEAR((t.refined.mean_m - Eigen::Vector3d(0.5, 0, 0)).norm(), 0.0, 1e-9);  // both accepted maps east
   EXPECT_EQ(t.local_maps.total, 4u);
   EXPECT_EQ(t.local_maps.accepted, 2u);
   EXPECT_EQ(t.local_maps.rejected, 2u);
@@ -109,8 +110,11 @@ TEST(TableOne, EveryColumnFromAHandMadeResult) {
   const std::string md = table_one_markdown({t});
   EXPECT_NE(md.find("| hand | 3.000 | 0.583 | 1.000 | 0.100 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| hand | 4 | 2 (50.0 %) | 2 | 1 | 1 | 250 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| hand | +0.500, +0.000, +0.000 (0.500) | +0.000, +0.000, +0.100 (0.100) |"), std::string::npos)
+      << md;
   const std::string js = table_one_json(t);
   EXPECT_NE(js.find("\"false_accepts\": 1"), std::string::npos) << js;
+  EXPECT_NE(js.find("\"mean_m\""), std::string::npos) << js;
 }
 
 TEST(TableOne, RawModeTrajectoryIsNotReportedAsRefinedAndMissingFilesAreNotes) {

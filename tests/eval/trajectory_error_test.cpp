@@ -36,9 +36,11 @@ TEST(TrajectoryError, RmseMaxAndHorizontalRmseOfKnownOffsets) {
   EXPECT_NEAR(e.rmse_m, std::sqrt((25.0 + 1.0) / 2.0), 1e-12);
   EXPECT_NEAR(e.rmse_2d_m, std::sqrt(25.0 / 2.0), 1e-12);
   EXPECT_NEAR(e.max_m, 5.0, 1e-12);
+  EXPECT_NEAR((e.mean_m - Eigen::Vector3d(1.5, 2.0, 0.5)).norm(), 0.0, 1e-12);  // the shared part
   const PositionError none = position_error({at(20.0, 0.0)}, truth, 20.0);
   EXPECT_FALSE(none.valid());
   EXPECT_TRUE(std::isnan(none.rmse_m));
+  EXPECT_TRUE(none.mean_m.hasNaN());
 }
 
 }  // namespace

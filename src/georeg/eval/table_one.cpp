@@ -65,6 +65,14 @@ LocalMapCounts count_local_maps(const std::vector<io::RefinedGnssRow>& rows, con
   return c;
 }
 
+/// "x, y, z (|mean|)" of the mean error vector, "—" without poses.
+std::string mean_cell(const PositionError& e) {
+  if (!e.valid()) return "—";
+  char b[96];
+  std::snprintf(b, sizeof b, "%+.3f, %+.3f, %+.3f (%.3f)", e.mean_m.x(), e.mean_m.y(), e.mean_m.z(), e.mean_m.norm());
+  return b;
+}
+
 std::string cell(const PositionError& e) {
   if (!e.valid()) return "—";
   char b[64];
@@ -74,8 +82,12 @@ std::string cell(const PositionError& e) {
 
 nlohmann::json error_json(const PositionError& e) {
   auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
-  return {{"n", e.n}, {"unmatched", e.unmatched}, {"rmse_m", num(e.rmse_m)}, {"rmse_2d_m", num(e.rmse_2d_m)},
-          {"max_m", num(e.max_m)}};
+  return {{"n", e.n},
+          {"unmatched", e.unmatched},
+          {"rmse_m", num(e.rmse_m)},
+          {"rmse_2d_m", num(e.rmse_2d_m)},
+          {"max_m", num(e.max_m)},
+          {"mean_m", {num(e.mean_m.x()), num(e.mean_m.y()), num(e.mean_m.z())}}};
 }
 
 }  // namespace
@@ -175,6 +187,11 @@ std::string table_one_markdown(const std::vector<TableOne>& rows, const EvalConf
                   r.gnss_rejected);
     o << b;
   }
+  // The part of the error all poses share (DESIGN.md §6 reports RMSE; the mean
+  // separates a common bias, e.g. the model's, from scatter).
+  o << "\n| sequence | mean error x, y, z (norm) [m]: refined GNSS | optimised, refined GNSS |\n|---|---|---|\n";
+  for (const auto& r : rows)
+    o << "| " << r.name << " | " << mean_cell(r.refined) << " | " << mean_cell(r.optimised_refined) << " |\n";
   bool any_time = false;
   for (const auto& r : rows) any_time |= !r.seconds.empty();
   if (any_time) {

@@ -33,7 +33,9 @@ PositionError summarize(const std::vector<ErrorSample>& errors, std::size_t unma
   r.unmatched = unmatched;
   if (errors.empty()) return r;
   double s3 = 0.0, s2 = 0.0, mx = 0.0;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (const auto& e : errors) {
+    sum += e.error;
     s3 += e.error.squaredNorm();
     s2 += e.error.head<2>().squaredNorm();
     mx = std::max(mx, e.error.norm());
@@ -42,6 +44,7 @@ PositionError summarize(const std::vector<ErrorSample>& errors, std::size_t unma
   r.rmse_m = std::sqrt(s3 / double(r.n));
   r.rmse_2d_m = std::sqrt(s2 / double(r.n));
   r.max_m = mx;
+  r.mean_m = sum / double(r.n);
   return r;
 }
 

@@ -33,10 +33,13 @@ struct PositionError {
   double rmse_m = std::numeric_limits<double>::quiet_NaN();     ///< 3D
   double rmse_2d_m = std::numeric_limits<double>::quiet_NaN();  ///< horizontal
   double max_m = std::numeric_limits<double>::quiet_NaN();      ///< largest 3D error
+  /// Mean error vector: the bias every pose shares (e.g. a model whose facades
+  /// are off: what no fusion of these poses can remove). NaN when n = 0.
+  Eigen::Vector3d mean_m = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   bool valid() const { return n > 0; }
 };
 
-/// RMSE / max of the errors (n = 0: NaN figures, valid() false).
+/// RMSE / max / mean of the errors (n = 0: NaN figures, valid() false).
 PositionError summarize(const std::vector<ErrorSample>& errors, std::size_t unmatched = 0);
 PositionError position_error(const sensors::Trajectory& estimate, const sensors::Trajectory& truth, double max_gap_s);
 
