@@ -154,6 +154,43 @@ TEST(RecoveryTest, RawGnssOnlyBeatsRawGnss) {
   EXPECT_LT(rmse, 0.5 * raw) << "raw GNSS RMSE " << raw;
 }
 
+// A receiver reports the sigma of its white noise; near buildings a slowly
+// varying bias (multipath) ~3x larger dominates. The default covariance
+// inflation (9: sigma x 3) lets the odometry keep its shape instead of bending
+// towards the biased fixes: better than the receiver's covariance taken at face value.
+TEST(RecoveryTest, InflatedGnssCovarianceBeatsTheOptimisticReportedOne) {
+  FlightOptions o;
+  o.duration_s = 60.0;
+  o.refined_period_s = 0.0;
+  o.gnss_rate_hz = 5.0;
+  o.gnss_sigma_m = 0.3;
+  o.gnss_reported_sigma_m = 0.3;
+  o.gnss_bias_sigma_m = 0.9;
+  GraphConfig face_value;
+  face_value.gnss.covariance_inflation = 1.0;
+  for (unsigned seed : {7u, 8u, 9u}) {
+    o.seed = seed;
+    const auto f = make_flight(o);
+    const GraphResult r = solve(f.input, GraphConfig{});
+    const GraphResult r1 = solve(f.input, face_value);
+    ASSERT_TRUE(r.summary.IsSolutionUsable() && r1.summary.IsSolutionUsable());
+    // The error's scatter about its mean: the shape the odometry should keep
+    // (the mean is the bias averaged over the flight, which raw GNSS cannot reveal).
+    auto scatter = [&](const sensors::Trajectory& t) {
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (const auto& p : t) mean += p.p - f.truth.position(p.t);
+      mean /= static_cast<double>(t.size());
+      double s = 0.0;
+      for (const auto& p : t) s += (p.p - f.truth.position(p.t) - mean).squaredNorm();
+      return std::sqrt(s / static_cast<double>(t.size()));
+    };
+    const double s9 = scatter(r.trajectory), s1 = scatter(r1.trajectory);
+    EXPECT_LT(s9, 0.8 * s1) << "seed " << seed << ": scatter about the mean error, inflated " << s9
+                            << " m, as reported " << s1 << " m";
+    EXPECT_LE(r.summary.iterations.size(), r1.summary.iterations.size()) << "seed " << seed;
+  }
+}
+
 // [P] III-E anchor initialisation: yaw and xy of T_a from refined positions vs
 // spline positions, with the odom frame rotated by 30 deg (attitude source yaw error).
 TEST(AnchorTest, RecoversThirtyDegreeYawError) {

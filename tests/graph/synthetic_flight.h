@@ -29,7 +29,10 @@ struct FlightOptions {
   int keyframe_every = 5;         ///< scans per keyframe
   double odom_sigma_m = 0.01;     ///< per-scan odometry noise (translation) [m]
   double odom_sigma_rad = 0.001;  ///< ... rotation [rad]
-  double gnss_sigma_m = 0.5;
+  double gnss_sigma_m = 0.5;       ///< white noise per axis [m]
+  double gnss_reported_sigma_m = 0.0;  ///< sigma in the fixes' covariance (0: gnss_sigma_m)
+  double gnss_bias_sigma_m = 0.0;  ///< stationary sigma of a Gauss-Markov bias per axis [m] (multipath)
+  double gnss_bias_tau_s = 30.0;   ///< its correlation time [s]
   double refined_sigma_m = 0.03;
   double refined_sigma_rad = 0.002;
   double outlier_share = 0.0;     ///< fraction of GNSS fixes displaced by outlier_m
@@ -140,11 +143,17 @@ inline Flight make_flight(const FlightOptions& o, double knot_dt = 0.1) {
 
   // Raw GNSS (map frame).
   std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const double reported = o.gnss_reported_sigma_m > 0.0 ? o.gnss_reported_sigma_m : o.gnss_sigma_m;
+  const double phi = std::exp(-1.0 / (o.gnss_rate_hz * o.gnss_bias_tau_s));
+  // The bias draws only when configured, so flights without it keep their random stream.
+  const bool gnss_bias = o.gnss_bias_sigma_m > 0.0;
+  Eigen::Vector3d bias = gnss_bias ? nvec(o.gnss_bias_sigma_m) : Eigen::Vector3d::Zero();
   for (double t = t0; t <= f.truth.t_max() && t <= t_end; t += 1.0 / o.gnss_rate_hz) {
     AbsolutePositionInput g;
     g.t = t;
-    g.p_map = f.truth.position(t) + nvec(o.gnss_sigma_m);
-    g.covariance = Eigen::Matrix3d::Identity() * o.gnss_sigma_m * o.gnss_sigma_m;
+    g.p_map = f.truth.position(t) + bias + nvec(o.gnss_sigma_m);
+    if (gnss_bias) bias = phi * bias + nvec(o.gnss_bias_sigma_m * std::sqrt(1.0 - phi * phi));
+    g.covariance = Eigen::Matrix3d::Identity() * reported * reported;
     const bool outlier = u01(rng) < o.outlier_share;
     if (outlier) {
       g.p_map += Eigen::Vector3d(0.8, 0.6, 0.05) * o.outlier_m + nvec(0.1 * o.outlier_m);

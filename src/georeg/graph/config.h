@@ -39,17 +39,26 @@ void describe(V& v, RobustConfig& c) {
 
 /// Raw GNSS (d_a,p) handling, including the gate against gross outliers (beyond [P]).
 struct GnssConfig {
-  double covariance_inflation = 1.0;  ///< reported covariance x this (receivers are optimistic)
+  /// Reported covariance x this. A receiver's sigma covers its white noise;
+  /// near buildings the error is a slowly varying bias plus multipath, ~3x
+  /// the reported sigma per horizontal axis on the simulated flights (campus
+  /// 3.6, canyon 2.9, NRW campus 2.8, Berlin 3.9). 9 (sigma x 3): campus
+  /// raw-GNSS solve 13 -> 3 LM iterations (0.74 -> 0.33 s), optimised with
+  /// raw GNSS 1.94 -> 1.79 m, outliers 1.09 -> 0.92 m; 1 let d_o yield to the
+  /// biased fixes, into Huber's linear range (docs/results.md).
+  double covariance_inflation = 9.0;
   double min_sigma_m = 0.05;          ///< sigma floor per axis [m]
   double gate_m = 30.0;               ///< reject a fix farther than this from the prediction T_a p_X(t) [m]
   int regate_iterations = 1;          ///< re-gate all fixes against the optimised trajectory
                                       ///< and solve again while the accepted set changes
-  /// Raw GNSS sigma x 1/sqrt(weight) when refined poses exist (1e-3: ~32x
-  /// sigma, raw GNSS only bridges gaps between refined poses). 0.01 (10x)
-  /// bent the trajectory by up to 1 m towards the biased fixes where a flight
-  /// left the mapped buildings for 45 s (NRW campus optimised 0.375 -> 0.082 m;
+  /// Raw GNSS information x this when refined poses exist, on top of the
+  /// inflation (9e-3 with inflation 9: 1e-3 of the receiver's own
+  /// information, ~32x its sigma; raw GNSS only bridges gaps between refined
+  /// poses). 1e-2 of the receiver's information (10x its sigma) bent the
+  /// trajectory by up to 1 m towards the biased fixes where a flight left the
+  /// mapped buildings for 45 s (NRW campus optimised 0.375 -> 0.082 m;
   /// synthetic campus 0.111 -> 0.097 m; docs/results.md).
-  double weight_with_refined = 1e-3;
+  double weight_with_refined = 9e-3;
 };
 template <class V>
 void describe(V& v, GnssConfig& c) {

@@ -3,12 +3,14 @@
 // dataset folder and the earlier stages' outputs in OUT, builds the spline
 // pose graph input and solves it in two modes:
 //
-//   raw       raw GNSS only (d_a,p with the receiver's covariance, gated
+//   raw       raw GNSS only (d_a,p with the receiver's covariance x
+//             graph.gnss.covariance_inflation, gated
 //             against the odometry, see gnss_gate.h) + d_o + e_Delta
 //             -> OUT/trajectory_raw_gnss.tum
 //   refined   the accepted refined GNSS poses of OUT/refined_gnss.csv (d_a)
 //             + raw GNSS kept in at low weight (graph.gnss.weight_with_refined:
-//             sigma x 1/sqrt(weight), default 1e-3 = ~32x the receiver's sigma,
+//             sigma x 1/sqrt(weight) on top of graph.gnss.covariance_inflation,
+//             default 9e-3 x 1/9 = 1e-3 of the receiver's information, ~32x its sigma,
 //             so it only bridges stretches without accepted local maps)
 //             + d_o + e_Delta -> OUT/trajectory.tum
 //
