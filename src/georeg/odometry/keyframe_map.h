@@ -42,9 +42,9 @@ struct KeyframeConfig {
   /// pose slide 0.4 m. 1 m / 5° → 5 m / 30° (session 12, `georeg odometry`
   /// on 8 simulated flights): ATE campus 0.041 → 0.015 m, canyon 0.060 →
   /// 0.027, vegetation 0.177 → 0.073, NRW campus 0.075 → 0.022, NRW canyon
-  /// 0.085 → 0.030 (docs/architecture.md, odometry). Cost, open: the campus
-  /// raw-GNSS pose-graph solve needs 13 LM iterations (0.84 s) instead of 4
-  /// (0.34 s) with these keyframes (BENCHMARKS.md).
+  /// 0.085 → 0.030 (docs/architecture.md, odometry). With these keyframes
+  /// the campus raw-GNSS pose-graph solve took 13 LM iterations instead of
+  /// 4 until the GNSS covariance inflation (graph/config.h) made it 3.
   double min_translation_m = 5.0;   ///< new keyframe after moving this far since the last one [m]
   double min_rotation_deg = 30.0;   ///< ... or turning this much [deg]
   int window = 10;                  ///< K: the registration map holds the last K keyframes
