@@ -20,10 +20,23 @@
 
 namespace georeg::odometry {
 
+// Calibration (session 12, keyframes every 5 m): against the simulator's truth the
+// d_o errors of 1 659 scans per flight are 1–3 mm / 0.005° per axis. Σ with
+// scale 100 and floors 5 mm / 0.02° was 3–8× too wide in σ (whitened error RMS
+// 0.12–0.32 on campus, canyon, NRW campus), loose enough that the IMU and the
+// raw GNSS bent the trajectory after the last accepted local map: NRW campus
+// with refined poses only up to 100 s, RMSE 0.079 m, 0.09 m off the odometry's
+// shape after 60 s. Σ / 4 (scale 25, floors 2.5 mm / 0.01°; whitened RMS then
+// 0.24–0.65, still a margin for real sensors' calibration and timing errors)
+// gives 0.065 m there and lower or equal RMSE on all 9 Table I flights
+// (session 13, with the raw GNSS covariance inflation of graph/config.h:
+// optimised with raw GNSS campus 1.785 → 1.744 m, with refined outliers
+// 0.103 → 0.095 m; docs/results.md). Without that inflation the tighter d_o
+// made the campus raw-GNSS solve creep for 21 LM iterations; with it, 3.
 struct CovarianceConfig {
-  double scale = 100.0;                      ///< multiplies H⁻¹
-  double min_sigma_translation_m = 0.005;    ///< additive floor per translation axis [m]
-  double min_sigma_rotation_deg = 0.02;      ///< additive floor per rotation axis [deg]
+  double scale = 25.0;                       ///< multiplies H⁻¹
+  double min_sigma_translation_m = 0.0025;   ///< additive floor per translation axis [m]
+  double min_sigma_rotation_deg = 0.01;      ///< additive floor per rotation axis [deg]
   double unobserved_sigma_translation_m = 1.0;  ///< along translation directions H does not see [m]
   double unobserved_sigma_rotation_deg = 5.0;   ///< about rotation directions H does not see [deg]
   double observable_ratio = 1e-6;            ///< eigenvalues of H below this · λ_max count as unobserved
