@@ -53,6 +53,15 @@ GraphConfig gauge_test_config(Gauge g) {
   return c;
 }
 
+/// Raw GNSS only (no refined poses) at the simulator's 5 Hz, for the raw-GNSS mode tests.
+FlightOptions raw_gnss_flight(double duration_s) {
+  FlightOptions o;
+  o.duration_s = duration_s;
+  o.refined_period_s = 0.0;
+  o.gnss_rate_hz = 5.0;
+  return o;
+}
+
 FlightOptions small_flight() {
   FlightOptions o;
   o.duration_s = 3.0;
@@ -140,10 +149,7 @@ TEST(RecoveryTest, AllConstraintTypesRecoverTheTrajectory) {
 
 // Raw GNSS only (no refined poses): the result is better than raw GNSS itself.
 TEST(RecoveryTest, RawGnssOnlyBeatsRawGnss) {
-  FlightOptions o;
-  o.duration_s = 20.0;
-  o.refined_period_s = 0.0;
-  o.gnss_rate_hz = 5.0;
+  FlightOptions o = raw_gnss_flight(20.0);
   const auto f = make_flight(o);
   const GraphResult r = solve(f.input, GraphConfig{});
   EXPECT_EQ(r.anchor_init.source, AnchorSource::kRawGnss);
@@ -159,10 +165,7 @@ TEST(RecoveryTest, RawGnssOnlyBeatsRawGnss) {
 // inflation (9: sigma x 3) lets the odometry keep its shape instead of bending
 // towards the biased fixes: better than the receiver's covariance taken at face value.
 TEST(RecoveryTest, InflatedGnssCovarianceBeatsTheOptimisticReportedOne) {
-  FlightOptions o;
-  o.duration_s = 60.0;
-  o.refined_period_s = 0.0;
-  o.gnss_rate_hz = 5.0;
+  FlightOptions o = raw_gnss_flight(60.0);
   o.gnss_sigma_m = 0.3;
   o.gnss_reported_sigma_m = 0.3;
   o.gnss_bias_sigma_m = 0.9;
@@ -232,10 +235,7 @@ TEST(AnchorTest, FallsBackToRawGnssAndToNothing) {
 
 // Beyond [P]: gross outliers (300 m) in raw-only mode are rejected and do not drag the trajectory.
 TEST(OutlierTest, GrossGnssOutliersAreRejected) {
-  FlightOptions o;
-  o.duration_s = 20.0;
-  o.refined_period_s = 0.0;
-  o.gnss_rate_hz = 5.0;
+  FlightOptions o = raw_gnss_flight(20.0);
   o.outlier_share = 0.3;
   o.outlier_m = 300.0;
   const auto f = make_flight(o);
